@@ -73,7 +73,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
             &name,
             s.derivative_value_reference,
             "local",
-            s.derivative_unit.name,
+            s.derivative_unit().name,
             String::new(),
             &description,
         );

@@ -78,18 +78,13 @@ pub struct Real {
     pub rule: Rule,
 }
 
+/// The constructors leave `name` and `value_reference` to [`crate::declare_model!`], which
+/// writes them from the declaration (`m1: Real::new(KILOGRAM, 1.0, Rule::Positive, "Mass")`).
 impl Real {
-    pub const fn new(
-        name: &'static str,
-        value_reference: u32,
-        unit: Unit,
-        start: f64,
-        rule: Rule,
-        description: &'static str,
-    ) -> Real {
+    pub const fn new(unit: Unit, start: f64, rule: Rule, description: &'static str) -> Real {
         Real {
-            name,
-            value_reference,
+            name: "",
+            value_reference: 0,
             description,
             unit,
             start,
@@ -98,39 +93,18 @@ impl Real {
     }
 
     /// Any finite value: inputs, signed gains.
-    pub const fn finite(
-        name: &'static str,
-        value_reference: u32,
-        unit: Unit,
-        start: f64,
-        description: &'static str,
-    ) -> Real {
-        Real::new(
-            name,
-            value_reference,
-            unit,
-            start,
-            Rule::Finite,
-            description,
-        )
+    pub const fn finite(unit: Unit, start: f64, description: &'static str) -> Real {
+        Real::new(unit, start, Rule::Finite, description)
     }
 
     /// A finite value >= 0: gains that must not flip sign.
-    pub const fn non_negative(
-        name: &'static str,
-        value_reference: u32,
-        unit: Unit,
-        start: f64,
-        description: &'static str,
-    ) -> Real {
-        Real::new(
-            name,
-            value_reference,
-            unit,
-            start,
-            Rule::NonNegative,
-            description,
-        )
+    pub const fn non_negative(unit: Unit, start: f64, description: &'static str) -> Real {
+        Real::new(unit, start, Rule::NonNegative, description)
+    }
+
+    /// A finite value > 0: masses, lengths, principal inertias.
+    pub const fn positive(unit: Unit, start: f64, description: &'static str) -> Real {
+        Real::new(unit, start, Rule::Positive, description)
     }
 }
 
@@ -147,23 +121,23 @@ pub enum Initial {
 
 impl Initial {
     /// The start value, when there is one.
-    pub fn start(self) -> Option<f64> {
+    pub const fn start(self) -> Option<f64> {
         match self {
             Initial::Exact(start) => Some(start),
             Initial::Calculated => None,
         }
     }
 
-    pub fn is_exact(self) -> bool {
+    pub const fn is_exact(self) -> bool {
         matches!(self, Initial::Exact(_))
     }
 }
 
-/// A continuous state, plus its derivative `der(name)` as a local variable. With
-/// [`Initial::Exact`] it is exposed as an output, so that a user sets the initial condition
-/// through its start value; with [`Initial::Calculated`] it is a local variable that
-/// [`crate::Model::initial_states`] computes from the exact variables (a quaternion from Euler
-/// angles, say).
+/// A continuous state, plus its derivative `der(name)` as a local variable, whose unit is the
+/// state's per second ([`crate::units::per_second`]). With [`Initial::Exact`] it is exposed
+/// as an output, so that a user sets the initial condition through its start value; with
+/// [`Initial::Calculated`] it is a local variable that [`crate::Model::initial_states`]
+/// computes from the exact variables (a quaternion from Euler angles, say).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct State {
     pub name: &'static str,
@@ -171,39 +145,53 @@ pub struct State {
     pub derivative_value_reference: u32,
     pub description: &'static str,
     pub unit: Unit,
-    pub derivative_unit: Unit,
     pub initial: Initial,
     /// Typical magnitude: scales the absolute tolerance of the integrator.
     pub nominal: f64,
 }
 
+/// The constructors leave `name` and both value references to [`crate::declare_model!`].
 impl State {
     /// A state with nominal 1.
-    pub const fn new(
-        name: &'static str,
-        value_reference: u32,
-        derivative_value_reference: u32,
-        unit: Unit,
-        derivative_unit: Unit,
-        initial: Initial,
-        description: &'static str,
-    ) -> State {
+    pub const fn new(unit: Unit, initial: Initial, description: &'static str) -> State {
         State {
-            name,
-            value_reference,
-            derivative_value_reference,
+            name: "",
+            value_reference: 0,
+            derivative_value_reference: 0,
             description,
             unit,
-            derivative_unit,
             initial,
             nominal: 1.0,
         }
     }
 
+    /// A state a host sets through its start value (`initial="exact"`), nominal 1.
+    pub const fn exact(unit: Unit, start: f64, description: &'static str) -> State {
+        State::new(unit, Initial::Exact(start), description)
+    }
+
+    /// A state [`crate::Model::initial_states`] computes (`initial="calculated"`), nominal 1.
+    pub const fn calculated(unit: Unit, description: &'static str) -> State {
+        State::new(unit, Initial::Calculated, description)
+    }
+
+    /// The same state with another nominal value.
+    pub const fn with_nominal(self, nominal: f64) -> State {
+        State { nominal, ..self }
+    }
+
+    /// The unit of `der(name)`: the state's unit per second.
+    pub const fn derivative_unit(&self) -> Unit {
+        crate::units::per_second(self.unit)
+    }
+
     /// The value the state holds before initialization ends: its start value, or 0 for a
     /// calculated state (which no host can read before it is computed).
-    pub fn start_value(&self) -> f64 {
-        self.initial.start().unwrap_or(0.0)
+    pub const fn start_value(&self) -> f64 {
+        match self.initial.start() {
+            Some(start) => start,
+            None => 0.0,
+        }
     }
 }
 
@@ -220,17 +208,12 @@ pub struct Output {
     pub initial: Initial,
 }
 
+/// The constructors leave `name` and `value_reference` to [`crate::declare_model!`].
 impl Output {
-    pub const fn new(
-        name: &'static str,
-        value_reference: u32,
-        unit: Unit,
-        initial: Initial,
-        description: &'static str,
-    ) -> Output {
+    pub const fn new(unit: Unit, initial: Initial, description: &'static str) -> Output {
         Output {
-            name,
-            value_reference,
+            name: "",
+            value_reference: 0,
             description,
             unit,
             initial,
@@ -238,19 +221,32 @@ impl Output {
     }
 
     /// An output with `initial="calculated"`, the usual kind.
-    pub const fn calculated(
-        name: &'static str,
-        value_reference: u32,
-        unit: Unit,
-        description: &'static str,
-    ) -> Output {
-        Output::new(
-            name,
-            value_reference,
-            unit,
-            Initial::Calculated,
-            description,
-        )
+    pub const fn calculated(unit: Unit, description: &'static str) -> Output {
+        Output::new(unit, Initial::Calculated, description)
+    }
+
+    /// An output a host sets before initialization ends (`initial="exact"`), which
+    /// [`crate::Model::initial_states`] turns into states.
+    pub const fn exact(unit: Unit, start: f64, description: &'static str) -> Output {
+        Output::new(unit, Initial::Exact(start), description)
+    }
+}
+
+/// The start value of a parameter or an input (for the views' `START`).
+pub const fn real_start(v: &Real) -> f64 {
+    v.start
+}
+
+/// The value of a state before initialization ends (for the views' `START`).
+pub const fn state_start(s: &State) -> f64 {
+    s.start_value()
+}
+
+/// The start value of an output, or 0 for a calculated one (for the views' `START`).
+pub const fn output_start(o: &Output) -> f64 {
+    match o.initial.start() {
+        Some(start) => start,
+        None => 0.0,
     }
 }
 
@@ -274,10 +270,11 @@ pub struct Documentation {
     pub parameter_source: &'static str,
 }
 
-/// Everything the runtime and the XML writer know about a model.
+/// Everything the runtime and the XML writer know about a model, written by
+/// [`crate::declare_model!`] from the model's one declaration.
 ///
 /// ModelVariables are written in this order: parameters, inputs, states, state derivatives,
-/// outputs. Value references are explicit so that adding a variable never renumbers the others.
+/// outputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModelDeclaration {
     /// `modelName` and `modelIdentifier` (the binary's file name without extension).
@@ -379,7 +376,11 @@ impl ModelDeclaration {
             .iter()
             .chain(self.inputs)
             .map(|v| v.unit)
-            .chain(self.states.iter().flat_map(|s| [s.unit, s.derivative_unit]))
+            .chain(
+                self.states
+                    .iter()
+                    .flat_map(|s| [s.unit, s.derivative_unit()]),
+            )
             .chain(self.outputs.iter().map(|o| o.unit));
         for unit in used {
             if !units.iter().any(|u| u.name == unit.name) {
@@ -393,12 +394,21 @@ impl ModelDeclaration {
     /// references or names, start values that break their own rule. Checked by every
     /// model's unit tests and by the packager.
     pub fn check(&self) -> Result<(), String> {
+        if let Some((_, slot)) = self.slots().find(|&(_, s)| self.name_of(s).is_empty()) {
+            return Err(format!(
+                "model {}: the variable at ModelVariables index {} has no name (declare it with \
+                 fmu_core::declare_model!)",
+                self.name,
+                self.index_of(slot)
+            ));
+        }
         let mut refs: Vec<(u32, Slot)> = self.slots().collect();
         refs.sort_by_key(|(vr, _)| *vr);
         for pair in refs.windows(2) {
             if pair[0].0 == pair[1].0 {
                 return Err(format!(
-                    "value reference {} is used by both {} and {}",
+                    "model {}: value reference {} is used by both {} and {}",
+                    self.name,
                     pair[0].0,
                     self.name_of(pair[0].1),
                     self.name_of(pair[1].1)

@@ -18,7 +18,7 @@
 use num_dual::{Dual2_64, Dual64};
 
 use crate::declaration::{ModelDeclaration, Slot};
-use crate::model::Model;
+use crate::model::{Model, Slices};
 
 /// The highest order of `fmi2GetRealOutputDerivatives` (`maxOutputDerivativeOrder`), and of
 /// the input derivatives `fmi2SetRealInputDerivatives` accepts.
@@ -145,10 +145,10 @@ impl Duals {
     /// calculated states first).
     pub fn evaluate<M: Model>(&mut self) {
         if self.initializing {
-            M::initial_states(&self.p, &self.u, &self.y_known, &mut self.x);
+            M::slice_initial_states(&self.p, &self.u, &self.y_known, &mut self.x);
         }
-        M::derivatives(&self.p, &self.u, &self.x, &mut self.dx);
-        M::outputs(&self.p, &self.u, &self.x, &mut self.y);
+        M::slice_derivatives(&self.p, &self.u, &self.x, &mut self.dx);
+        M::slice_outputs(&self.p, &self.u, &self.x, &mut self.y);
     }
 
     /// The directional derivative of a variable after [`Duals::evaluate`]: of a state
@@ -185,7 +185,7 @@ impl Duals {
         for (i, &rate) in dx.iter().enumerate() {
             self.x[i].eps = rate;
         }
-        M::derivatives(&self.p, &self.u, &self.x, &mut self.dx);
+        M::slice_derivatives(&self.p, &self.u, &self.x, &mut self.dx);
         for (out, d) in self.state_second.iter_mut().zip(&self.dx) {
             *out = d.eps;
         }
@@ -197,7 +197,7 @@ impl Duals {
         for (i, out) in self.x2.iter_mut().enumerate() {
             *out = Dual2_64::new(x[i], dx[i], self.state_second[i]);
         }
-        M::outputs(&self.p2, &self.u2, &self.x2, &mut self.y2);
+        M::slice_outputs(&self.p2, &self.u2, &self.x2, &mut self.y2);
         for (i, y) in self.y2.iter().enumerate() {
             self.output_first[i] = y.v1;
             self.output_second[i] = y.v2;
@@ -293,12 +293,13 @@ impl InputPolynomials {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Variables;
     use crate::test_model::DrivenPendulum;
 
     fn evaluate(p: &[f64], u: &[f64], x: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let (mut dx, mut y) = (vec![0.0; 2], vec![0.0; 2]);
-        DrivenPendulum::derivatives(p, u, x, &mut dx);
-        DrivenPendulum::outputs(p, u, x, &mut y);
+        DrivenPendulum::slice_derivatives(p, u, x, &mut dx);
+        DrivenPendulum::slice_outputs(p, u, x, &mut y);
         (dx, y)
     }
 

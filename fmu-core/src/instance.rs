@@ -17,7 +17,7 @@ use crate::c_types::Status;
 use crate::declaration::{ModelDeclaration, Slot};
 use crate::derivatives::{Duals, InputPolynomials};
 use crate::logging::{Category, Logger};
-use crate::model::Model;
+use crate::model::{Model, Slices};
 use crate::solver::settings::{
     check_fixed_step, parse_method, FIXED_STEP_NAME, FIXED_STEP_VALUE_REFERENCE, SOLVER_NAME,
     SOLVER_VALUE_REFERENCE,
@@ -213,8 +213,8 @@ impl<M: Model> Instance<M> {
         let initializing = self.before_initialization_ends();
         let v = &mut self.values;
         if initializing {
-            M::initial_states(&v.parameters, &v.inputs, &v.outputs, &mut v.states);
-            M::outputs(
+            M::slice_initial_states(&v.parameters, &v.inputs, &v.outputs, &mut v.states);
+            M::slice_outputs(
                 &v.parameters,
                 &v.inputs,
                 &v.states,
@@ -232,9 +232,9 @@ impl<M: Model> Instance<M> {
                 }
             }
         } else {
-            M::outputs(&v.parameters, &v.inputs, &v.states, &mut v.outputs);
+            M::slice_outputs(&v.parameters, &v.inputs, &v.states, &mut v.outputs);
         }
-        M::derivatives(&v.parameters, &v.inputs, &v.states, &mut v.derivatives);
+        M::slice_derivatives(&v.parameters, &v.inputs, &v.states, &mut v.derivatives);
         self.computed_valid = true;
     }
 
@@ -289,7 +289,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
-        M::check_parameters(&self.values.parameters)
+        M::slice_check_parameters(&self.values.parameters)
             .map_err(|rule| FmiError::error(format!("fmi2ExitInitializationMode: {rule}")))?;
         // The calculated states from the exact variables as the host left them, then every
         // output (the exact ones too) from the states.
@@ -535,7 +535,7 @@ impl<M: Model> Instance<M> {
         polynomials.begin_step(inputs);
         // The inputs follow the polynomials of fmi2SetRealInputDerivatives (constant without).
         let mut rhs = |t: f64, x: &[f64], dx: &mut [f64]| {
-            M::derivatives(parameters, polynomials.evaluate(inputs, t - point), x, dx)
+            M::slice_derivatives(parameters, polynomials.evaluate(inputs, t - point), x, dx)
         };
         let result = self
             .integrator
@@ -552,7 +552,7 @@ impl<M: Model> Instance<M> {
         if let Some(derivative) = self.integrator.derivative() {
             self.values.derivatives.copy_from_slice(derivative);
             let v = &mut self.values;
-            M::outputs(&v.parameters, &v.inputs, &v.states, &mut v.outputs);
+            M::slice_outputs(&v.parameters, &v.inputs, &v.states, &mut v.outputs);
             self.computed_valid = true;
         }
         self.compute();

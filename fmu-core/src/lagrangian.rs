@@ -17,21 +17,35 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::model::{unpack, Differentiable, Scalar};
+use crate::model::{Differentiable, Scalar, Variables, View};
 use crate::structure::SplitMix;
 
-/// A mechanical system with `N` generalized coordinates q and `P` parameters, in the order of
-/// the model's declaration.
-pub trait Lagrangian<const N: usize, const P: usize> {
+/// A mechanical system with `N` generalized coordinates q: its states are x = (q, q'), the
+/// first `N` states the coordinates and the next `N` their velocities, in the order of the
+/// model's declaration. M(q) and U(q) read the coordinates of the state view only (the
+/// velocities are there, but [`check_identities`] fails if M depends on them).
+pub trait Lagrangian<const N: usize>: Variables {
     /// M(q): the kinetic energy is T = 1/2 q'^T M(q) q'. Symmetric positive definite.
-    fn mass_matrix<T: Scalar>(p: &[T; P], q: &[T; N]) -> SMatrix<T, N, N>;
+    fn mass_matrix<T: Scalar>(p: &Self::Parameters<T>, q: &Self::States<T>) -> SMatrix<T, N, N>;
 
     /// U(q).
-    fn potential_energy<T: Scalar>(p: &[T; P], q: &[T; N]) -> T;
+    fn potential_energy<T: Scalar>(p: &Self::Parameters<T>, q: &Self::States<T>) -> T;
 
     /// tau(q, u): the generalized forces of the model's inputs `u` (the input map), so that
     /// the power they deliver is q'^T tau.
-    fn generalized_forces<T: Scalar>(p: &[T; P], q: &[T; N], u: &[T]) -> SVector<T, N>;
+    fn generalized_forces<T: Scalar>(
+        p: &Self::Parameters<T>,
+        q: &Self::States<T>,
+        u: &Self::Inputs<T>,
+    ) -> SVector<T, N>;
+}
+
+/// x = (q, q') has 2 N states (a compile error otherwise).
+const fn assert_coordinates<L: Lagrangian<N>, const N: usize>() {
+    assert!(
+        <L::States<f64> as View<f64>>::LEN == 2 * N,
+        "a Lagrangian system with N coordinates has 2 N states: x = (q, q')"
+    );
 }
 
 /// M, its partial derivatives and g at one configuration q.
@@ -45,31 +59,34 @@ pub struct Configuration<T: Scalar, const N: usize> {
     pub gravity: SVector<T, N>,
 }
 
-/// Evaluates M(q), dM/dq and dU/dq: one evaluation of M and U per coordinate, in the tangent
-/// scalar with that coordinate as its variable.
-pub fn configuration<L, T, const N: usize, const P: usize>(
-    p: &[T; P],
-    q: &[T; N],
+/// Evaluates M(q), dM/dq and dU/dq at the coordinates of `x`: one evaluation of M and U per
+/// coordinate, in the tangent scalar with that coordinate as its variable.
+pub fn configuration<L, T, const N: usize>(
+    p: &L::Parameters<T>,
+    x: &L::States<T>,
 ) -> Configuration<T, N>
 where
-    L: Lagrangian<N, P>,
+    L: Lagrangian<N>,
     T: Differentiable,
 {
-    let parameters: [T::Tangent; P] = p.map(T::constant_in_tangent);
+    const { assert_coordinates::<L, N>() };
+    let values = x.as_slice();
+    let parameters =
+        <L::Parameters<T::Tangent>>::from_fn(|i| p.as_slice()[i].constant_in_tangent());
     let mut gravity = SVector::<T, N>::zeros();
     let mass_matrix_partials = std::array::from_fn(|k| {
-        let q_k: [T::Tangent; N] = std::array::from_fn(|i| {
+        let q_k = <L::States<T::Tangent>>::from_fn(|i| {
             if i == k {
-                q[i].tangent_variable()
+                values[i].tangent_variable()
             } else {
-                q[i].constant_in_tangent()
+                values[i].constant_in_tangent()
             }
         });
         gravity[k] = T::tangent_part(L::potential_energy(&parameters, &q_k));
         L::mass_matrix(&parameters, &q_k).map(T::tangent_part)
     });
     Configuration {
-        mass_matrix: L::mass_matrix(p, q),
+        mass_matrix: L::mass_matrix(p, x),
         mass_matrix_partials,
         gravity,
     }
@@ -104,49 +121,47 @@ impl<T: Scalar, const N: usize> Configuration<T, N> {
     }
 }
 
+/// The velocities q' of a state x = (q, q').
+pub fn velocity<T: Scalar, const N: usize>(x: &[T]) -> SVector<T, N> {
+    SVector::from_column_slice(&x[N..2 * N])
+}
+
 /// q'' from M(q) q'' = tau(q, u) - C(q, q') q' - g(q), by Cholesky factorisation of M. If M
 /// is not positive definite (inadmissible parameters), the accelerations are NaN, so that
 /// the integrator refuses the step instead of returning garbage.
-pub fn accelerations<L, T, const N: usize, const P: usize>(
-    p: &[T; P],
-    q: &[T; N],
-    velocity: &SVector<T, N>,
-    u: &[T],
+pub fn accelerations<L, T, const N: usize>(
+    p: &L::Parameters<T>,
+    u: &L::Inputs<T>,
+    x: &L::States<T>,
 ) -> SVector<T, N>
 where
-    L: Lagrangian<N, P>,
+    L: Lagrangian<N>,
     T: Differentiable,
 {
-    let at = configuration::<L, T, N, P>(p, q);
+    let velocity = velocity::<T, N>(x.as_slice());
+    let at = configuration::<L, T, N>(p, x);
     let forces =
-        L::generalized_forces(p, q, u) - at.coriolis_matrix(velocity) * velocity - at.gravity;
+        L::generalized_forces(p, x, u) - at.coriolis_matrix(&velocity) * velocity - at.gravity;
     match at.mass_matrix.cholesky() {
         Some(cholesky) => cholesky.solve(&forces),
         None => SVector::repeat(T::constant(f64::NAN)),
     }
 }
 
-/// The coordinates q and velocities q' of a state vector x = (q, q').
-pub fn coordinates<T: Scalar, const N: usize>(x: &[T]) -> ([T; N], SVector<T, N>) {
-    let q = unpack::<N, T>(x);
-    let velocity = SVector::from_column_slice(&x[N..2 * N]);
-    (q, velocity)
-}
-
 /// [`crate::Model::derivatives`] of a Lagrangian system with states x = (q, q'):
 /// dx/dt = (q', q'').
-pub fn state_derivatives<L, T, const N: usize, const P: usize>(
-    p: &[T],
-    u: &[T],
-    x: &[T],
-    dx: &mut [T],
+pub fn state_derivatives<L, T, const N: usize>(
+    p: &L::Parameters<T>,
+    u: &L::Inputs<T>,
+    x: &L::States<T>,
+    dx: &mut L::States<T>,
 ) where
-    L: Lagrangian<N, P>,
+    L: Lagrangian<N>,
     T: Differentiable,
 {
-    let (q, velocity) = coordinates::<T, N>(x);
-    let accelerations = accelerations::<L, T, N, P>(&unpack(p), &q, &velocity, u);
-    dx[..N].copy_from_slice(velocity.as_slice());
+    let accelerations = accelerations::<L, T, N>(p, u, x);
+    let (x, dx) = (x.as_slice(), dx.as_mut_slice());
+    dx[..N].copy_from_slice(&x[N..2 * N]);
     dx[N..2 * N].copy_from_slice(accelerations.as_slice());
 }
 
@@ -161,15 +176,15 @@ pub struct Energy<T> {
     pub total: T,
 }
 
-pub fn energy<L, T, const N: usize, const P: usize>(p: &[T], x: &[T]) -> Energy<T>
+pub fn energy<L, T, const N: usize>(p: &L::Parameters<T>, x: &L::States<T>) -> Energy<T>
 where
-    L: Lagrangian<N, P>,
+    L: Lagrangian<N>,
     T: Scalar,
 {
-    let p = unpack::<P, T>(p);
-    let (q, velocity) = coordinates::<T, N>(x);
-    let kinetic = T::constant(0.5) * velocity.dot(&(L::mass_matrix(&p, &q) * velocity));
-    let potential = L::potential_energy(&p, &q);
+    const { assert_coordinates::<L, N>() };
+    let velocity = velocity::<T, N>(x.as_slice());
+    let kinetic = T::constant(0.5) * velocity.dot(&(L::mass_matrix(p, x) * velocity));
+    let potential = L::potential_energy(p, x);
     Energy {
         kinetic,
         potential,
@@ -178,13 +193,19 @@ where
 }
 
 /// The power q'^T tau(q, u) the inputs deliver: dE/dt equals it (seed 4g, passivity).
-pub fn power<L, T, const N: usize, const P: usize>(p: &[T], u: &[T], x: &[T]) -> T
+pub fn power<L, T, const N: usize>(p: &L::Parameters<T>, u: &L::Inputs<T>, x: &L::States<T>) -> T
 where
-    L: Lagrangian<N, P>,
+    L: Lagrangian<N>,
     T: Scalar,
 {
-    let (q, velocity) = coordinates::<T, N>(x);
-    velocity.dot(&L::generalized_forces(&unpack(p), &q, u))
+    const { assert_coordinates::<L, N>() };
+    velocity::<T, N>(x.as_slice()).dot(&L::generalized_forces(p, x, u))
+}
+
+/// The state view x = (q, q') of coordinates `q` and velocities `dq`.
+pub fn state<L: Lagrangian<N>, const N: usize>(q: &[f64; N], dq: &[f64; N]) -> L::States<f64> {
+    const { assert_coordinates::<L, N>() };
+    <L::States<f64>>::from_fn(|i| if i < N { q[i] } else { dq[i - N] })
 }
 
 /// `count` deterministic pseudo-random configurations (q, q') with q_i in
@@ -213,33 +234,35 @@ const IDENTITY_TOLERANCE: f64 = 1e-12;
 /// configurations (see [`sample_configurations`]) for a model crate's tests: M symmetric
 /// positive definite, and M' - 2C skew-symmetric with C from the Christoffel symbols (seed
 /// 4f). A message names the identity that fails and where.
-pub fn check_identities<L, const N: usize, const P: usize>(
-    p: &[f64; P],
+pub fn check_identities<L, const N: usize>(
+    p: &L::Parameters<f64>,
     center: [f64; N],
     spread: [f64; N],
     velocity_spread: [f64; N],
 ) -> Result<(), String>
 where
-    L: Lagrangian<N, P>,
+    L: Lagrangian<N>,
 {
     sample_configurations(IDENTITY_POINTS, center, spread, velocity_spread)
         .iter()
-        .try_for_each(|(q, dq)| check_identities_at::<L, N, P>(p, q, dq, IDENTITY_TOLERANCE))
+        .try_for_each(|(q, dq)| check_identities_at::<L, N>(p, q, dq, IDENTITY_TOLERANCE))
 }
 
 /// [`check_identities`] at one (q, q') with relative tolerance `tolerance`. M' is taken here
 /// as one directional derivative of M along q' (not from the partials that C is built from),
-/// so the check is independent of the Christoffel code it tests.
-pub fn check_identities_at<L, const N: usize, const P: usize>(
-    p: &[f64; P],
+/// so the check is independent of the Christoffel code it tests. Also checks that M and U
+/// read no velocity (their derivative along the velocities is exactly 0).
+pub fn check_identities_at<L, const N: usize>(
+    p: &L::Parameters<f64>,
     q: &[f64; N],
     dq: &[f64; N],
     tolerance: f64,
 ) -> Result<(), String>
 where
-    L: Lagrangian<N, P>,
+    L: Lagrangian<N>,
 {
-    let at = configuration::<L, f64, N, P>(p, q);
+    let x = state::<L, N>(q, dq);
+    let at = configuration::<L, f64, N>(p, &x);
     let m = at.mass_matrix;
     let scale = m.norm();
     let asymmetry = (m - m.transpose()).norm();
@@ -255,9 +278,29 @@ where
             "M is not positive definite at q = {q:?}: no Cholesky factorisation"
         ));
     }
-    let parameters = p.map(f64::constant_in_tangent);
-    let moving: [num_dual::Dual64; N] = std::array::from_fn(|i| num_dual::Dual64::new(q[i], dq[i]));
-    let rate = L::mass_matrix(&parameters, &moving).map(f64::tangent_part);
+    let parameters =
+        <L::Parameters<num_dual::Dual64>>::from_fn(|i| p.as_slice()[i].constant_in_tangent());
+    let along = |direction: &[f64]| {
+        <L::States<num_dual::Dual64>>::from_fn(|i| {
+            num_dual::Dual64::new(x.as_slice()[i], direction[i])
+        })
+    };
+    let mut velocities_only = vec![0.0; 2 * N];
+    velocities_only[N..].fill(1.0);
+    let on_velocities = along(&velocities_only);
+    let reads_velocity = L::mass_matrix(&parameters, &on_velocities)
+        .iter()
+        .any(|m| m.eps != 0.0)
+        || L::potential_energy(&parameters, &on_velocities).eps != 0.0;
+    if reads_velocity {
+        return Err(format!(
+            "M(q) or U(q) depends on a velocity at q = {q:?}, q' = {dq:?}: they may read the \
+             coordinates (the first {N} states) only"
+        ));
+    }
+    let mut motion = vec![0.0; 2 * N];
+    motion[..N].copy_from_slice(dq);
+    let rate = L::mass_matrix(&parameters, &along(&motion)).map(f64::tangent_part);
     let velocity = SVector::from_column_slice(dq);
     let n = rate - at.coriolis_matrix(&velocity) * 2.0;
     let defect = (n + n.transpose()).norm();
@@ -279,77 +322,159 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::units::{
+        DIMENSIONLESS, KILOGRAM, METRE, METRE_PER_SECOND, NEWTON, NEWTON_PER_METRE, RADIAN,
+        RADIAN_PER_SECOND,
+    };
+    use crate::{Documentation, Experiment, Output, Real, State};
     use nalgebra::{Matrix2, Vector2};
     use num_dual::Dual64;
 
     /// A particle of mass m in the plane in polar coordinates q = (r, theta), in a potential
-    /// U = k r^2 / 2, pushed by a radial force u[0] and a torque u[1]. Its terms are textbook:
+    /// U = k r^2 / 2, pushed by a radial force and a torque. Its terms are textbook:
     /// M = diag(m, m r^2), C = [[0, -m r theta'], [m r theta', m r r']], g = (k r, 0).
     struct Polar;
 
-    impl Lagrangian<2, 2> for Polar {
-        fn mass_matrix<T: Scalar>(p: &[T; 2], q: &[T; 2]) -> Matrix2<T> {
-            let [m, _k] = *p;
-            let [r, _theta] = *q;
-            Matrix2::new(m, T::zero(), T::zero(), m * r * r)
-        }
-        fn potential_energy<T: Scalar>(p: &[T; 2], q: &[T; 2]) -> T {
-            T::constant(0.5) * p[1] * q[0] * q[0]
-        }
-        fn generalized_forces<T: Scalar>(_p: &[T; 2], _q: &[T; 2], u: &[T]) -> Vector2<T> {
-            Vector2::new(u[0], u[1])
+    crate::declare_model! {
+        Polar {
+            description: "A particle in polar coordinates",
+            parameters: {
+                m: Real::positive(KILOGRAM, 1.5, "Mass"),
+                k: Real::positive(NEWTON_PER_METRE, 4.0, "Stiffness"),
+            },
+            inputs: {
+                radial: Real::finite(NEWTON, 0.0, "Radial force"),
+                torque: Real::finite(DIMENSIONLESS, 0.0, "Torque"),
+            },
+            states: {
+                r: State::exact(METRE, 1.0, "Radius"),
+                theta: State::exact(RADIAN, 0.0, "Angle"),
+                dr: State::exact(METRE_PER_SECOND, 0.0, "Radial velocity"),
+                dtheta: State::exact(RADIAN_PER_SECOND, 0.0, "Angular velocity"),
+            },
+            outputs: {
+                unused: Output::calculated(DIMENSIONLESS, ""),
+            },
+            default_experiment: Experiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: 1e-6 },
+            documentation: Documentation { summary: "", equations: "", parameter_source: "" },
         }
     }
 
-    const P: [f64; 2] = [1.5, 4.0];
+    impl Lagrangian<2> for Polar {
+        fn mass_matrix<T: Scalar>(p: &Parameters<T>, q: &States<T>) -> Matrix2<T> {
+            Matrix2::new(p.m, T::zero(), T::zero(), p.m * q.r * q.r)
+        }
+        fn potential_energy<T: Scalar>(p: &Parameters<T>, q: &States<T>) -> T {
+            T::constant(0.5) * p.k * q.r * q.r
+        }
+        fn generalized_forces<T: Scalar>(
+            _p: &Parameters<T>,
+            _q: &States<T>,
+            u: &Inputs<T>,
+        ) -> Vector2<T> {
+            Vector2::new(u.radial, u.torque)
+        }
+    }
+
+    const P: Parameters<f64> = Parameters::START;
+
+    fn at(r: f64, theta: f64, dr: f64, dtheta: f64) -> States<f64> {
+        States {
+            r,
+            theta,
+            dr,
+            dtheta,
+        }
+    }
 
     #[test]
     fn christoffel_coriolis_matrix_of_polar_coordinates_is_the_textbook_one() {
-        let (q, dq) = ([0.7, 0.3], Vector2::new(-0.4, 2.0));
-        let at = configuration::<Polar, f64, 2, 2>(&P, &q);
-        let [m, k] = P;
-        let expected = Matrix2::new(0.0, -m * q[0] * dq[1], m * q[0] * dq[1], m * q[0] * dq[0]);
-        assert!((at.coriolis_matrix(&dq) - expected).norm() < 1e-14);
-        assert!((at.gravity - Vector2::new(k * q[0], 0.0)).norm() < 1e-14);
+        let x = at(0.7, 0.3, -0.4, 2.0);
+        let dq = Vector2::new(x.dr, x.dtheta);
+        let c = configuration::<Polar, f64, 2>(&P, &x);
+        let Parameters { m, k } = P;
+        let expected = Matrix2::new(0.0, -m * x.r * x.dtheta, m * x.r * x.dtheta, m * x.r * x.dr);
+        assert!((c.coriolis_matrix(&dq) - expected).norm() < 1e-14);
+        assert!((c.gravity - Vector2::new(k * x.r, 0.0)).norm() < 1e-14);
     }
 
     #[test]
     fn accelerations_of_polar_coordinates_are_the_radial_and_angular_equations() {
         // m r'' - m r theta'^2 + k r = u_r;  m r^2 theta'' + 2 m r r' theta' = u_theta.
-        let [m, k] = P;
-        let (r, theta, dr, dtheta, u) = (0.7, 0.3, -0.4, 2.0, [0.25, -0.5]);
-        let x = [r, theta, dr, dtheta];
-        let mut dx = [0.0; 4];
-        state_derivatives::<Polar, f64, 2, 2>(&P, &u, &x, &mut dx);
-        let ddr = (u[0] + m * r * dtheta * dtheta - k * r) / m;
-        let ddtheta = (u[1] - 2.0 * m * r * dr * dtheta) / (m * r * r);
-        assert_eq!(&dx[..2], &[dr, dtheta]);
+        let Parameters { m, k } = P;
+        let (r, theta, dr, dtheta) = (0.7, 0.3, -0.4, 2.0);
+        let u = Inputs {
+            radial: 0.25,
+            torque: -0.5,
+        };
+        let mut dx = States::default();
+        state_derivatives::<Polar, f64, 2>(&P, &u, &at(r, theta, dr, dtheta), &mut dx);
+        let ddr = (u.radial + m * r * dtheta * dtheta - k * r) / m;
+        let ddtheta = (u.torque - 2.0 * m * r * dr * dtheta) / (m * r * r);
+        assert_eq!((dx.r, dx.theta), (dr, dtheta));
         assert!(
-            (dx[2] - ddr).abs() < 1e-14 && (dx[3] - ddtheta).abs() < 1e-14,
+            (dx.dr - ddr).abs() < 1e-14 && (dx.dtheta - ddtheta).abs() < 1e-14,
             "{dx:?}"
         );
     }
 
     #[test]
     fn energy_and_power_follow_the_mass_matrix_and_input_map() {
-        let [m, k] = P;
-        let x = [0.7, 0.3, -0.4, 2.0];
-        let e = energy::<Polar, f64, 2, 2>(&P, &x);
-        let kinetic = 0.5 * m * (x[2] * x[2] + x[0] * x[0] * x[3] * x[3]);
+        let Parameters { m, k } = P;
+        let x = at(0.7, 0.3, -0.4, 2.0);
+        let e = energy::<Polar, f64, 2>(&P, &x);
+        let kinetic = 0.5 * m * (x.dr * x.dr + x.r * x.r * x.dtheta * x.dtheta);
         assert!((e.kinetic - kinetic).abs() < 1e-15);
         assert!((e.potential - 0.5 * k * 0.49).abs() < 1e-15);
         assert_eq!(e.total, e.kinetic + e.potential);
-        let power = power::<Polar, f64, 2, 2>(&P, &[0.25, -0.5], &x);
+        let u = Inputs {
+            radial: 0.25,
+            torque: -0.5,
+        };
+        let power = power::<Polar, f64, 2>(&P, &u, &x);
         assert!((power - (-0.4 * 0.25 + 2.0 * -0.5)).abs() < 1e-15);
     }
 
     #[test]
     fn identities_hold_for_polar_coordinates_and_fail_for_a_wrong_mass_matrix() {
-        check_identities::<Polar, 2, 2>(&P, [1.0, 0.0], [0.5, 3.0], [2.0, 2.0]).unwrap();
+        check_identities::<Polar, 2>(&P, [1.0, 0.0], [0.5, 3.0], [2.0, 2.0]).unwrap();
         // An indefinite "mass matrix" is caught.
-        let refused =
-            check_identities_at::<Polar, 2, 2>(&[-1.0, 4.0], &[1.0, 0.0], &[0.0, 0.0], 1e-12);
+        let negative = Parameters { m: -1.0, k: 4.0 };
+        let refused = check_identities_at::<Polar, 2>(&negative, &[1.0, 0.0], &[0.0, 0.0], 1e-12);
         assert!(refused.unwrap_err().contains("not positive definite"));
+    }
+
+    /// M(q) that reads a velocity by mistake.
+    struct Leaky;
+
+    impl Variables for Leaky {
+        const DECLARATION: crate::ModelDeclaration = DECLARATION;
+        type Parameters<T: Copy> = Parameters<T>;
+        type Inputs<T: Copy> = Inputs<T>;
+        type States<T: Copy> = States<T>;
+        type Outputs<T: Copy> = Outputs<T>;
+    }
+
+    impl Lagrangian<2> for Leaky {
+        fn mass_matrix<T: Scalar>(p: &Parameters<T>, q: &States<T>) -> Matrix2<T> {
+            Matrix2::new(p.m, T::zero(), T::zero(), p.m * q.r * q.dr)
+        }
+        fn potential_energy<T: Scalar>(p: &Parameters<T>, q: &States<T>) -> T {
+            Polar::potential_energy(p, q)
+        }
+        fn generalized_forces<T: Scalar>(
+            p: &Parameters<T>,
+            q: &States<T>,
+            u: &Inputs<T>,
+        ) -> Vector2<T> {
+            Polar::generalized_forces(p, q, u)
+        }
+    }
+
+    #[test]
+    fn a_mass_matrix_that_reads_a_velocity_is_refused() {
+        let refused = check_identities_at::<Leaky, 2>(&P, &[1.0, 0.0], &[1.0, 0.0], 1e-12);
+        assert!(refused.unwrap_err().contains("depends on a velocity"));
     }
 
     #[test]
@@ -357,29 +482,31 @@ mod tests {
         // d(theta'')/d(r') by a dual number through the Christoffel symbols (which are
         // themselves derivatives) equals the closed form -2 theta' / r.
         let (r, dtheta) = (0.7, 2.0);
-        let p = P.map(Dual64::from);
-        let x = [
-            Dual64::from(r),
-            Dual64::from(0.3),
-            Dual64::new(-0.4, 1.0),
-            Dual64::from(dtheta),
-        ];
-        let u = [Dual64::from(0.0); 2];
-        let mut dx = [Dual64::from(0.0); 4];
-        state_derivatives::<Polar, Dual64, 2, 2>(&p, &u, &x, &mut dx);
+        let p = Parameters {
+            m: Dual64::from(P.m),
+            k: Dual64::from(P.k),
+        };
+        let x = States {
+            r: Dual64::from(r),
+            theta: Dual64::from(0.3),
+            dr: Dual64::new(-0.4, 1.0),
+            dtheta: Dual64::from(dtheta),
+        };
+        let u = Inputs::splat(Dual64::from(0.0));
+        let mut dx = States::splat(Dual64::from(0.0));
+        state_derivatives::<Polar, Dual64, 2>(&p, &u, &x, &mut dx);
         assert!(
-            (dx[3].eps - (-2.0 * dtheta / r)).abs() < 1e-14,
+            (dx.dtheta.eps - (-2.0 * dtheta / r)).abs() < 1e-14,
             "{}",
-            dx[3].eps
+            dx.dtheta.eps
         );
         // theta'' does not depend on theta at all: an exact structural zero.
-        let x = [
-            Dual64::from(r),
-            Dual64::new(0.3, 1.0),
-            Dual64::from(-0.4),
-            Dual64::from(dtheta),
-        ];
-        state_derivatives::<Polar, Dual64, 2, 2>(&p, &u, &x, &mut dx);
-        assert_eq!((dx[2].eps, dx[3].eps), (0.0, 0.0));
+        let x = States {
+            theta: Dual64::new(0.3, 1.0),
+            dr: Dual64::from(-0.4),
+            ..x
+        };
+        state_derivatives::<Polar, Dual64, 2>(&p, &u, &x, &mut dx);
+        assert_eq!((dx.dr.eps, dx.dtheta.eps), (0.0, 0.0));
     }
 }

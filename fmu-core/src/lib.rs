@@ -1,13 +1,17 @@
 //! `fmu-core`: the model-independent FMI 2.0 runtime.
 //!
-//! A model crate writes a [`ModelDeclaration`] and the equations of a [`Model`], then calls
-//! [`export_fmi2!`] once; this crate provides the 44 C entry points of Model Exchange and
+//! A model crate declares its variables once with [`declare_model!`] (which writes its
+//! [`ModelDeclaration`] and the typed views of its variables), writes the equations of a
+//! [`Model`] on those views, then calls [`export_fmi2!`] once; this crate provides the 44 C entry points of Model Exchange and
 //! Co-Simulation in one binary, instances, the call-sequence checks, value access, logging,
 //! the integrator inside `fmi2DoStep`, exact directional and output derivatives (dual
 //! numbers), FMU state snapshots and their serialized form, and the `modelDescription.xml`
 //! writer. It knows no model, and a model never sees a C type.
 //!
 //! It is not a host: it does not load FMUs, and not a packager: `build-fmu` zips the files.
+
+// `::fmu_core` paths of `declare_model!` resolve inside this crate too (its test models).
+extern crate self as fmu_core;
 
 pub mod c_types;
 pub mod declaration;
@@ -30,8 +34,9 @@ pub mod xml;
 pub use declaration::{
     Documentation, Experiment, Initial, ModelDeclaration, Output, Real, Rule, State,
 };
+pub use fmu_macros::declare_model;
 pub use lagrangian::Lagrangian;
-pub use model::{unpack, Differentiable, Model, Scalar};
+pub use model::{Differentiable, Model, NoVariables, Scalar, Slices, Variables, View};
 
 #[cfg(test)]
 mod tests;

@@ -15,7 +15,7 @@
 
 use crate::declaration::Slot;
 use crate::derivatives::Duals;
-use crate::model::Model;
+use crate::model::{Model, Slices};
 
 /// How a known enters an unknown (`dependenciesKind`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -211,7 +211,7 @@ pub fn dependencies<M: Model>() -> Dependencies {
             // A calculated state has no start value: near the start it is what
             // initialization makes of the values there (a unit quaternion, not the
             // placeholder 0).
-            M::initial_states(&p, &u, &y, &mut x);
+            M::slice_initial_states(&p, &u, &y, &mut x);
         }
         for (k, &known) in running.iter().enumerate() {
             duals.at(&p, &u, &x);

@@ -8,10 +8,15 @@
 //! - [`DrivenPendulum`]: nonlinear equations with every kind of dependency, for exact
 //!   derivatives: x1' = x2, x2' = -k sin(x1) - c x2 + u; y1 = x1^2 x2 + u^3, y2 = k x2.
 
-use crate::declaration::{BaseUnit, Initial, ModelDeclaration, Output, Real, Rule, State, Unit};
+use crate::declaration::{Rule, State};
 use crate::model::{Differentiable, Model, Scalar};
-use crate::units::{DIMENSIONLESS, PER_SECOND, RADIAN, RADIAN_PER_SECOND, RADIAN_PER_SECOND2};
-use crate::{Documentation, Experiment};
+use crate::units::{
+    DIMENSIONLESS, PER_SECOND, PER_SECOND2, RADIAN, RADIAN_PER_SECOND, RADIAN_PER_SECOND2,
+};
+use crate::{Documentation, Experiment, Output, Real};
+
+pub use driven_pendulum::DrivenPendulum;
+pub use toy::Toy;
 
 const TEST_EXPERIMENT: Experiment = Experiment {
     start_time: 0.0,
@@ -26,127 +31,111 @@ const NO_DOCUMENTATION: Documentation = Documentation {
     parameter_source: "",
 };
 
-/// See the module documentation.
-pub struct Toy;
+pub mod toy {
+    use super::*;
 
-impl Model for Toy {
-    const DECLARATION: ModelDeclaration = ModelDeclaration {
-        name: "Toy",
-        description: "",
-        parameters: &[
-            Real::new("a", 0, PER_SECOND, 2.0, Rule::Finite, ""),
-            Real::new("b", 1, PER_SECOND, 0.0, Rule::Finite, ""),
-        ],
-        inputs: &[Real::new("u", 2, PER_SECOND, 0.0, Rule::Finite, "")],
-        states: &[
-            State::new(
-                "x0",
-                3,
-                4,
-                DIMENSIONLESS,
-                PER_SECOND,
-                Initial::Exact(1.0),
-                "",
-            ),
-            State::new(
-                "x1",
-                5,
-                6,
-                DIMENSIONLESS,
-                PER_SECOND,
-                Initial::Calculated,
-                "",
-            ),
-        ],
-        outputs: &[
-            Output::new("y0", 7, DIMENSIONLESS, Initial::Exact(0.5), ""),
-            Output::calculated("y1", 8, DIMENSIONLESS, ""),
-        ],
-        default_experiment: TEST_EXPERIMENT,
-        documentation: NO_DOCUMENTATION,
-    };
+    /// See the module documentation.
+    pub struct Toy;
 
-    fn derivatives<T: Differentiable>(p: &[T], u: &[T], x: &[T], dx: &mut [T]) {
-        dx[0] = p[1] * x[0] + u[0];
-        dx[1] = p[0] * x[1];
+    crate::declare_model! {
+        Toy {
+            description: "",
+            parameters: {
+                a: Real::new(PER_SECOND, 2.0, Rule::Finite, ""),
+                b: Real::new(PER_SECOND, 0.0, Rule::Finite, ""),
+            },
+            inputs: {
+                u: Real::new(PER_SECOND, 0.0, Rule::Finite, ""),
+            },
+            states @ 3, derivatives @ +1: {
+                x0: State::exact(DIMENSIONLESS, 1.0, ""),
+                x1 @ 5: State::calculated(DIMENSIONLESS, ""),
+            },
+            outputs @ 7: {
+                y0: Output::exact(DIMENSIONLESS, 0.5, ""),
+                y1: Output::calculated(DIMENSIONLESS, ""),
+            },
+            default_experiment: TEST_EXPERIMENT,
+            documentation: NO_DOCUMENTATION,
+        }
     }
 
-    fn outputs<T: Scalar>(_p: &[T], _u: &[T], x: &[T], y: &mut [T]) {
-        y[0] = T::constant(2.0) * x[1];
-        y[1] = x[0] + x[1];
-    }
+    impl Model for Toy {
+        fn derivatives<T: Differentiable>(
+            p: &Parameters<T>,
+            u: &Inputs<T>,
+            x: &States<T>,
+            dx: &mut States<T>,
+        ) {
+            dx.x0 = p.b * x.x0 + u.u;
+            dx.x1 = p.a * x.x1;
+        }
 
-    fn initial_states<T: Scalar>(_p: &[T], _u: &[T], y: &[T], x: &mut [T]) {
-        x[1] = y[0] * T::constant(0.5);
+        fn outputs<T: Scalar>(
+            _p: &Parameters<T>,
+            _u: &Inputs<T>,
+            x: &States<T>,
+            y: &mut Outputs<T>,
+        ) {
+            y.y0 = T::constant(2.0) * x.x1;
+            y.y1 = x.x0 + x.x1;
+        }
+
+        fn initial_states<T: Scalar>(
+            _p: &Parameters<T>,
+            _u: &Inputs<T>,
+            y: &Outputs<T>,
+            x: &mut States<T>,
+        ) {
+            x.x1 = y.y0 * T::constant(0.5);
+        }
     }
 }
 
-/// See the module documentation.
-pub struct DrivenPendulum;
+pub mod driven_pendulum {
+    use super::*;
 
-const PER_SECOND2: Unit = Unit {
-    name: "1/s2",
-    base: BaseUnit {
-        kg: 0,
-        m: 0,
-        s: -2,
-        a: 0,
-        k: 0,
-        mol: 0,
-        cd: 0,
-        rad: 0,
-    },
-    display_units: &[],
-};
+    /// See the module documentation.
+    pub struct DrivenPendulum;
 
-impl Model for DrivenPendulum {
-    const DECLARATION: ModelDeclaration = ModelDeclaration {
-        name: "DrivenPendulum",
-        description: "",
-        parameters: &[
-            Real::new("k", 0, PER_SECOND2, 2.0, Rule::Positive, ""),
-            Real::new("c", 1, PER_SECOND, 0.3, Rule::NonNegative, ""),
-        ],
-        inputs: &[Real::new("u", 2, RADIAN_PER_SECOND2, 0.0, Rule::Finite, "")],
-        states: &[
-            State::new(
-                "x1",
-                3,
-                5,
-                RADIAN,
-                RADIAN_PER_SECOND,
-                Initial::Exact(0.5),
-                "",
-            ),
-            State {
-                nominal: 2.0,
-                ..State::new(
-                    "x2",
-                    4,
-                    6,
-                    RADIAN_PER_SECOND,
-                    RADIAN_PER_SECOND2,
-                    Initial::Exact(-0.2),
-                    "",
-                )
+    crate::declare_model! {
+        DrivenPendulum {
+            description: "",
+            parameters: {
+                k: Real::new(PER_SECOND2, 2.0, Rule::Positive, ""),
+                c: Real::new(PER_SECOND, 0.3, Rule::NonNegative, ""),
             },
-        ],
-        outputs: &[
-            Output::calculated("y1", 7, DIMENSIONLESS, ""),
-            Output::calculated("y2", 8, DIMENSIONLESS, ""),
-        ],
-        default_experiment: TEST_EXPERIMENT,
-        documentation: NO_DOCUMENTATION,
-    };
-
-    fn derivatives<T: Differentiable>(p: &[T], u: &[T], x: &[T], dx: &mut [T]) {
-        dx[0] = x[1];
-        dx[1] = -p[0] * x[0].sin() - p[1] * x[1] + u[0];
+            inputs: {
+                u: Real::new(RADIAN_PER_SECOND2, 0.0, Rule::Finite, ""),
+            },
+            states: {
+                x1: State::exact(RADIAN, 0.5, ""),
+                x2: State::exact(RADIAN_PER_SECOND, -0.2, "").with_nominal(2.0),
+            },
+            outputs: {
+                y1: Output::calculated(DIMENSIONLESS, ""),
+                y2: Output::calculated(DIMENSIONLESS, ""),
+            },
+            default_experiment: TEST_EXPERIMENT,
+            documentation: NO_DOCUMENTATION,
+        }
     }
 
-    fn outputs<T: Scalar>(p: &[T], u: &[T], x: &[T], y: &mut [T]) {
-        y[0] = x[0] * x[0] * x[1] + u[0] * u[0] * u[0];
-        y[1] = p[0] * x[1];
+    impl Model for DrivenPendulum {
+        fn derivatives<T: Differentiable>(
+            p: &Parameters<T>,
+            u: &Inputs<T>,
+            x: &States<T>,
+            dx: &mut States<T>,
+        ) {
+            dx.x1 = x.x2;
+            dx.x2 = -p.k * x.x1.sin() - p.c * x.x2 + u.u;
+        }
+
+        fn outputs<T: Scalar>(p: &Parameters<T>, u: &Inputs<T>, x: &States<T>, y: &mut Outputs<T>) {
+            y.y1 = x.x1 * x.x1 * x.x2 + u.u * u.u * u.u;
+            y.y2 = p.k * x.x2;
+        }
     }
 }
 

@@ -7,71 +7,29 @@ use std::sync::Mutex;
 use crate::c_types::*;
 use crate::declaration::*;
 use crate::ffi;
-use crate::model::{unpack, Differentiable, Model, Scalar};
+use crate::model::{Differentiable, Model, Scalar, Variables};
 use crate::units::*;
 
 /// x'' = (force - k x) / mass: a spring-mass oscillator.
 struct Oscillator;
 
-impl Model for Oscillator {
-    const DECLARATION: ModelDeclaration = ModelDeclaration {
-        name: "Oscillator",
+crate::declare_model! {
+    Oscillator {
         description: "Spring and mass",
-        parameters: &[
-            Real {
-                name: "k",
-                value_reference: 0,
-                description: "Stiffness",
-                unit: NEWTON,
-                start: 4.0,
-                rule: Rule::Positive,
-            },
-            Real {
-                name: "mass",
-                value_reference: 1,
-                description: "Mass",
-                unit: KILOGRAM,
-                start: 1.0,
-                rule: Rule::Positive,
-            },
-        ],
-        inputs: &[Real {
-            name: "force",
-            value_reference: 5,
-            description: "",
-            unit: NEWTON,
-            start: 0.0,
-            rule: Rule::Finite,
-        }],
-        states: &[
-            State {
-                name: "x",
-                value_reference: 10,
-                derivative_value_reference: 20,
-                description: "",
-                unit: METRE,
-                derivative_unit: METRE_PER_SECOND,
-                initial: Initial::Exact(1.0),
-                nominal: 1.0,
-            },
-            State {
-                name: "v",
-                value_reference: 11,
-                derivative_value_reference: 21,
-                description: "",
-                unit: METRE_PER_SECOND,
-                derivative_unit: METRE_PER_SECOND2,
-                initial: Initial::Exact(0.0),
-                nominal: 1.0,
-            },
-        ],
-        outputs: &[Output {
-            name: "energy",
-            value_reference: 30,
-            description: "",
-            unit: JOULE,
-            initial: Initial::Calculated,
-        }],
+        parameters: {
+            k: Real::positive(NEWTON, 4.0, "Stiffness"),
+            mass: Real::positive(KILOGRAM, 1.0, "Mass"),
+        },
+        inputs @ 5: {
+            force: Real::finite(NEWTON, 0.0, ""),
+        },
+        states @ 10, derivatives @ +10: {
+            x: State::exact(METRE, 1.0, ""),
+            v: State::exact(METRE_PER_SECOND, 0.0, ""),
+        },
+        outputs @ 30: {
+            energy: Output::calculated(JOULE, ""),
+        },
         default_experiment: Experiment {
             start_time: 0.0,
             stop_time: 1.0,
@@ -83,23 +41,23 @@ impl Model for Oscillator {
             equations: "",
             parameter_source: "",
         },
-    };
+    }
+}
 
-    fn derivatives<T: Scalar>(p: &[T], u: &[T], x: &[T], dx: &mut [T]) {
-        let [k, mass] = unpack(p);
-        dx[0] = x[1];
-        dx[1] = (u[0] - k * x[0]) / mass;
+impl Model for Oscillator {
+    fn derivatives<T: Scalar>(p: &Parameters<T>, u: &Inputs<T>, x: &States<T>, dx: &mut States<T>) {
+        dx.x = x.v;
+        dx.v = (u.force - p.k * x.x) / p.mass;
     }
 
-    fn outputs<T: Scalar>(p: &[T], _u: &[T], x: &[T], y: &mut [T]) {
-        let [k, mass] = unpack(p);
+    fn outputs<T: Scalar>(p: &Parameters<T>, _u: &Inputs<T>, x: &States<T>, y: &mut Outputs<T>) {
         let half = T::constant(0.5);
-        y[0] = half * mass * x[1] * x[1] + half * k * x[0] * x[0];
+        y.energy = half * p.mass * x.v * x.v + half * p.k * x.x * x.x;
     }
 
-    fn check_parameters(p: &[f64]) -> Result<(), String> {
-        if p[0] > 1e6 * p[1] {
-            return Err(format!("k = {} must be at most 1e6 * mass", p[0]));
+    fn check_parameters(p: &Parameters<f64>) -> Result<(), String> {
+        if p.k > 1e6 * p.mass {
+            return Err(format!("k = {} must be at most 1e6 * mass", p.k));
         }
         Ok(())
     }
@@ -108,15 +66,28 @@ impl Model for Oscillator {
 /// A model whose equations panic for force = 13, to prove a panic never unwinds into the host.
 struct Panicking;
 
+impl Variables for Panicking {
+    const DECLARATION: ModelDeclaration = DECLARATION;
+    type Parameters<T: Copy> = Parameters<T>;
+    type Inputs<T: Copy> = Inputs<T>;
+    type States<T: Copy> = States<T>;
+    type Outputs<T: Copy> = Outputs<T>;
+}
+
 impl Model for Panicking {
-    const DECLARATION: ModelDeclaration = Oscillator::DECLARATION;
-    fn derivatives<T: Differentiable>(p: &[T], u: &[T], x: &[T], dx: &mut [T]) {
-        if u[0] == T::constant(13.0) {
+    fn derivatives<T: Differentiable>(
+        p: &Parameters<T>,
+        u: &Inputs<T>,
+        x: &States<T>,
+        dx: &mut States<T>,
+    ) {
+        if u.force == T::constant(13.0) {
             panic!("model bug");
         }
         Oscillator::derivatives(p, u, x, dx)
     }
-    fn outputs<T: Scalar>(_p: &[T], _u: &[T], _x: &[T], _y: &mut [T]) {}
+    fn outputs<T: Scalar>(_p: &Parameters<T>, _u: &Inputs<T>, _x: &States<T>, _y: &mut Outputs<T>) {
+    }
 }
 
 /// Messages the logger received, per test (the environment pointer says which list).

@@ -405,7 +405,7 @@ pub fn write(decl: &ModelDeclaration, deps: &Dependencies, guid: &str) -> io::Re
                 variable(xml, h, real)?;
             }
             for (i, s) in decl.states.iter().enumerate() {
-                let mut real = real_attributes(&s.derivative_unit);
+                let mut real = real_attributes(&s.derivative_unit());
                 real.push(("derivative", decl.index_of(Slot::State(i)).to_string()));
                 let description = format!("Time derivative of {}", s.name);
                 let name = format!("der({})", s.name);

@@ -160,7 +160,7 @@ fn model_exchange_passes_event_mode_once_and_evaluates_the_states_it_is_given() 
     let mut dx = [0.0; 2];
     me.get_derivatives(&mut dx).unwrap();
     let mut expected = [0.0; 2];
-    DrivenPendulum::derivatives(&[2.0, 0.3], &[0.4], &[0.2, -0.7], &mut expected);
+    DrivenPendulum::slice_derivatives(&[2.0, 0.3], &[0.4], &[0.2, -0.7], &mut expected);
     assert_eq!(dx, expected);
     let mut nominals = [0.0; 2];
     me.get_nominals_of_continuous_states(&mut nominals).unwrap();

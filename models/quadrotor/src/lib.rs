@@ -14,10 +14,7 @@
 //! start values (`initial="exact"`).
 
 use fmu_core::units::*;
-use fmu_core::{
-    unpack, Documentation, Experiment, Initial, Model, ModelDeclaration, Output, Real, Rule,
-    Scalar, State,
-};
+use fmu_core::{Documentation, Experiment, Model, Output, Real, Rule, Scalar, State};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 pub struct Quadrotor;
@@ -34,155 +31,143 @@ const HOVER_THRUST: f64 = MASS * GRAVITY / 4.0;
 /// q / |q|, so the attitude never depends on it.
 const NORM_RESTORING_RATE: f64 = 1.0;
 
-const fn rotor_thrust(name: &'static str, value_reference: u32) -> Real {
-    Real::new(
-        name,
-        value_reference,
-        NEWTON,
-        HOVER_THRUST,
-        Rule::Finite,
-        "Rotor thrust along body z",
-    )
+const ROTOR_THRUST: Real = Real::new(
+    NEWTON,
+    HOVER_THRUST,
+    Rule::Finite,
+    "Rotor thrust along body z",
+);
+const ROTOR_TORQUE: Real = Real::new(
+    NEWTON_METRE,
+    0.0,
+    Rule::Finite,
+    "Rotor reaction torque about body z",
+);
+
+const fn euler_angle(description: &'static str) -> Output {
+    Output::exact(RADIAN, 0.0, description)
 }
 
-const fn rotor_torque(name: &'static str, value_reference: u32) -> Real {
-    Real::new(
-        name,
-        value_reference,
-        NEWTON_METRE,
-        0.0,
-        Rule::Finite,
-        "Rotor reaction torque about body z",
-    )
-}
+const ROTATION_ENTRY: Output = Output::calculated(
+    DIMENSIONLESS,
+    "Entry of the rotation matrix R_b^i (body to inertial axes)",
+);
 
-const fn euler_angle(
-    name: &'static str,
-    value_reference: u32,
-    description: &'static str,
-) -> Output {
-    Output::new(
-        name,
-        value_reference,
-        RADIAN,
-        Initial::Exact(0.0),
-        description,
-    )
+fmu_core::declare_model! {
+    Quadrotor {
+        description: "Quadrotor rigid body driven by four rotor thrusts and torques; attitude integrated as a unit quaternion",
+        parameters: {
+            m: Real::new(KILOGRAM, MASS, Rule::Positive, "Mass"),
+            L: Real::new(METRE, 0.17, Rule::Positive, "Arm length: distance from the centre of mass to each rotor axis"),
+            g: Real::new(METRE_PER_SECOND2, GRAVITY, Rule::Positive, "Gravitational acceleration (along -z)"),
+            Ixx: Real::new(KILOGRAM_METRE2, 3.65e-3, Rule::Positive, "Inertia matrix entry J_xx (body axes, about the centre of mass)"),
+            Iyy: Real::new(KILOGRAM_METRE2, 3.68e-3, Rule::Positive, "Inertia matrix entry J_yy"),
+            Izz: Real::new(KILOGRAM_METRE2, 7.03e-3, Rule::Positive, "Inertia matrix entry J_zz"),
+            Ixy: Real::new(KILOGRAM_METRE2, 0.0, Rule::Finite, "Inertia matrix entry J_xy = J_yx (minus the product of inertia)"),
+            Ixz: Real::new(KILOGRAM_METRE2, 0.0, Rule::Finite, "Inertia matrix entry J_xz = J_zx"),
+            Iyz: Real::new(KILOGRAM_METRE2, 0.0, Rule::Finite, "Inertia matrix entry J_yz = J_zy"),
+        },
+        inputs @ 10: {
+            F1: ROTOR_THRUST,
+            F2: ROTOR_THRUST,
+            F3: ROTOR_THRUST,
+            F4: ROTOR_THRUST,
+            T1: ROTOR_TORQUE,
+            T2: ROTOR_TORQUE,
+            T3: ROTOR_TORQUE,
+            T4: ROTOR_TORQUE,
+        },
+        states @ 20, derivatives @ +30: {
+            x: State::exact(METRE, 0.0, "Position of the centre of mass, inertial x"),
+            y: State::exact(METRE, 0.0, "Position of the centre of mass, inertial y"),
+            z: State::exact(METRE, 0.0, "Position of the centre of mass, inertial z (up)"),
+            vx: State::exact(METRE_PER_SECOND, 0.0, "Velocity, inertial x"),
+            vy: State::exact(METRE_PER_SECOND, 0.0, "Velocity, inertial y"),
+            vz: State::exact(METRE_PER_SECOND, 0.0, "Velocity, inertial z"),
+            // 26..28 are the Euler angles (outputs).
+            omega_x @ 29: State::exact(RADIAN_PER_SECOND, 0.0, "Angular velocity, body x"),
+            omega_y: State::exact(RADIAN_PER_SECOND, 0.0, "Angular velocity, body y"),
+            omega_z: State::exact(RADIAN_PER_SECOND, 0.0, "Angular velocity, body z"),
+            quaternion_w: State::calculated(DIMENSIONLESS, "Attitude quaternion (unit), scalar part"),
+            quaternion_x: State::calculated(DIMENSIONLESS, "Attitude quaternion (unit), x part"),
+            quaternion_y: State::calculated(DIMENSIONLESS, "Attitude quaternion (unit), y part"),
+            quaternion_z: State::calculated(DIMENSIONLESS, "Attitude quaternion (unit), z part"),
+        },
+        outputs: {
+            alpha @ 26: euler_angle("Z-X-Y Euler angle about inertial z (yaw); sets the initial attitude"),
+            beta: euler_angle("Z-X-Y Euler angle about the intermediate x (roll), in [-pi/2, pi/2]; sets the initial attitude"),
+            gamma: euler_angle("Z-X-Y Euler angle about body y (pitch); sets the initial attitude"),
+            R11 @ 70: ROTATION_ENTRY,
+            R12: ROTATION_ENTRY,
+            R13: ROTATION_ENTRY,
+            R21: ROTATION_ENTRY,
+            R22: ROTATION_ENTRY,
+            R23: ROTATION_ENTRY,
+            R31: ROTATION_ENTRY,
+            R32: ROTATION_ENTRY,
+            R33: ROTATION_ENTRY,
+            kinetic_energy @ 80: Output::calculated(JOULE, "Kinetic energy 1/2 m v.v + 1/2 omega^T J omega"),
+            potential_energy: Output::calculated(JOULE, "Potential energy m g z"),
+            energy: Output::calculated(JOULE, "Total energy"),
+        },
+        default_experiment: Experiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01, tolerance: 1e-8 },
+        documentation: Documentation {
+            summary: "A quadrotor as a rigid body of mass m with inertia matrix J about its centre of mass (body axes), four \
+                      rotors at arm length L, driven by the rotor thrusts F1..F4 and reaction torques T1..T4 (seed Problems 2 \
+                      and 3, after Mellinger, Michael and Kumar, Trajectory generation and control for precise aggressive \
+                      maneuvers with quadrotors, IJRR 31(5), 2012). Inertial frame z up, gravity -g along z. The attitude \
+                      is integrated as a unit quaternion, free of the singularity of the Euler-angle kinematics at beta = \
+                      +-pi/2 that flips pass through; the Euler angles alpha, beta, gamma are outputs computed from R, and \
+                      their start values set the initial attitude.",
+            equations: "Problem 3, forces and torques in body axes:\n\
+                        \x20 thrust  F   = F1 + F2 + F3 + F4                       along body z\n\
+                        \x20 torque  tau = (L (F2 - F4), L (F3 - F1), T1 - T2 + T3 - T4)\n\
+                        \n\
+                        Problem 2, translation (velocity in inertial axes):\n\
+                        \x20 r' = v\n\
+                        \x20 m v' = (0, 0, -m g) + R_b^i (0, 0, F)\n\
+                        \n\
+                        Problem 2, rotation (omega the body angular velocity):\n\
+                        \x20 J omega' = tau - omega x (J omega),  J = [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]\n\
+                        \n\
+                        Attitude kinematics, unit quaternion q = (w, x, y, z) instead of the seed's phi' = E^-1(phi) omega:\n\
+                        \x20 q' = 1/2 q * (0, omega) + k (1 - |q|^2) q,   k = 1 1/s   (* the Hamilton product; the last term\n\
+                        \x20      pulls the integrator's norm drift back to |q| = 1 and is zero on it)\n\
+                        \x20 R_b^i = R(q / |q|) = [[1-2(y^2+z^2), 2(xy-wz),     2(xz+wy)    ],\n\
+                        \x20                       [2(xy+wz),     1-2(x^2+z^2), 2(yz-wx)    ],\n\
+                        \x20                       [2(xz-wy),     2(yz+wx),     1-2(x^2+y^2)]]\n\
+                        \n\
+                        Euler angles, Z-X-Y: R_b^i = R_z(alpha) R_x(beta) R_y(gamma), so\n\
+                        \x20 R12 = -sin alpha cos beta, R22 = cos alpha cos beta, R32 = sin beta,\n\
+                        \x20 R31 = -cos beta sin gamma, R33 = cos beta cos gamma:\n\
+                        \x20 alpha = atan2(-R12, R22), beta = atan2(R32, sqrt(R12^2 + R22^2)), gamma = atan2(-R31, R33)\n\
+                        At initialization q = q_z(alpha) * q_x(beta) * q_y(gamma), with q_a(angle) = (cos angle/2, sin angle/2 a).\n\
+                        \n\
+                        kinetic_energy   = 1/2 m v.v + 1/2 omega^T J omega\n\
+                        potential_energy = m g z\n\
+                        energy           = kinetic_energy + potential_energy",
+            parameter_source: "AscTec Hummingbird, the vehicle of the cited paper, as parameterised in RotorPy (S. Folk et al., \
+                               University of Pennsylvania; rotorpy/vehicles/hummingbird_params.py, \
+                               https://github.com/spencerfolk/rotorpy): m = 0.5 kg, J = diag(3.65e-3, 3.68e-3, 7.03e-3) kg.m2 \
+                               (products of inertia 0), rotors 0.17 m from the centre of mass, taken here as the arm length L \
+                               of the seed's plus configuration. Standard gravity 9.81 m/s2. The inputs start at hover: \
+                               each rotor carries m g / 4.",
+        },
+    }
 }
-
-const fn rotation_entry(name: &'static str, value_reference: u32) -> Output {
-    Output::calculated(
-        name,
-        value_reference,
-        DIMENSIONLESS,
-        "Entry of the rotation matrix R_b^i (body to inertial axes)",
-    )
-}
-
-pub const DECLARATION: ModelDeclaration = ModelDeclaration {
-    name: "Quadrotor",
-    description: "Quadrotor rigid body driven by four rotor thrusts and torques; attitude integrated as a unit quaternion",
-    parameters: &[
-        Real::new("m", 0, KILOGRAM, MASS, Rule::Positive, "Mass"),
-        Real::new("L", 1, METRE, 0.17, Rule::Positive, "Arm length: distance from the centre of mass to each rotor axis"),
-        Real::new("g", 2, METRE_PER_SECOND2, GRAVITY, Rule::Positive, "Gravitational acceleration (along -z)"),
-        Real::new("Ixx", 3, KILOGRAM_METRE2, 3.65e-3, Rule::Positive, "Inertia matrix entry J_xx (body axes, about the centre of mass)"),
-        Real::new("Iyy", 4, KILOGRAM_METRE2, 3.68e-3, Rule::Positive, "Inertia matrix entry J_yy"),
-        Real::new("Izz", 5, KILOGRAM_METRE2, 7.03e-3, Rule::Positive, "Inertia matrix entry J_zz"),
-        Real::new("Ixy", 6, KILOGRAM_METRE2, 0.0, Rule::Finite, "Inertia matrix entry J_xy = J_yx (minus the product of inertia)"),
-        Real::new("Ixz", 7, KILOGRAM_METRE2, 0.0, Rule::Finite, "Inertia matrix entry J_xz = J_zx"),
-        Real::new("Iyz", 8, KILOGRAM_METRE2, 0.0, Rule::Finite, "Inertia matrix entry J_yz = J_zy"),
-    ],
-    inputs: &[
-        rotor_thrust("F1", 10),
-        rotor_thrust("F2", 11),
-        rotor_thrust("F3", 12),
-        rotor_thrust("F4", 13),
-        rotor_torque("T1", 14),
-        rotor_torque("T2", 15),
-        rotor_torque("T3", 16),
-        rotor_torque("T4", 17),
-    ],
-    states: &[
-        State::new("x", 20, 50, METRE, METRE_PER_SECOND, Initial::Exact(0.0), "Position of the centre of mass, inertial x"),
-        State::new("y", 21, 51, METRE, METRE_PER_SECOND, Initial::Exact(0.0), "Position of the centre of mass, inertial y"),
-        State::new("z", 22, 52, METRE, METRE_PER_SECOND, Initial::Exact(0.0), "Position of the centre of mass, inertial z (up)"),
-        State::new("vx", 23, 53, METRE_PER_SECOND, METRE_PER_SECOND2, Initial::Exact(0.0), "Velocity, inertial x"),
-        State::new("vy", 24, 54, METRE_PER_SECOND, METRE_PER_SECOND2, Initial::Exact(0.0), "Velocity, inertial y"),
-        State::new("vz", 25, 55, METRE_PER_SECOND, METRE_PER_SECOND2, Initial::Exact(0.0), "Velocity, inertial z"),
-        State::new("omega_x", 29, 59, RADIAN_PER_SECOND, RADIAN_PER_SECOND2, Initial::Exact(0.0), "Angular velocity, body x"),
-        State::new("omega_y", 30, 60, RADIAN_PER_SECOND, RADIAN_PER_SECOND2, Initial::Exact(0.0), "Angular velocity, body y"),
-        State::new("omega_z", 31, 61, RADIAN_PER_SECOND, RADIAN_PER_SECOND2, Initial::Exact(0.0), "Angular velocity, body z"),
-        State::new("quaternion_w", 32, 62, DIMENSIONLESS, PER_SECOND, Initial::Calculated, "Attitude quaternion (unit), scalar part"),
-        State::new("quaternion_x", 33, 63, DIMENSIONLESS, PER_SECOND, Initial::Calculated, "Attitude quaternion (unit), x part"),
-        State::new("quaternion_y", 34, 64, DIMENSIONLESS, PER_SECOND, Initial::Calculated, "Attitude quaternion (unit), y part"),
-        State::new("quaternion_z", 35, 65, DIMENSIONLESS, PER_SECOND, Initial::Calculated, "Attitude quaternion (unit), z part"),
-    ],
-    outputs: &[
-        euler_angle("alpha", 26, "Z-X-Y Euler angle about inertial z (yaw); sets the initial attitude"),
-        euler_angle("beta", 27, "Z-X-Y Euler angle about the intermediate x (roll), in [-pi/2, pi/2]; sets the initial attitude"),
-        euler_angle("gamma", 28, "Z-X-Y Euler angle about body y (pitch); sets the initial attitude"),
-        rotation_entry("R11", 70),
-        rotation_entry("R12", 71),
-        rotation_entry("R13", 72),
-        rotation_entry("R21", 73),
-        rotation_entry("R22", 74),
-        rotation_entry("R23", 75),
-        rotation_entry("R31", 76),
-        rotation_entry("R32", 77),
-        rotation_entry("R33", 78),
-        Output::calculated("kinetic_energy", 80, JOULE, "Kinetic energy 1/2 m v.v + 1/2 omega^T J omega"),
-        Output::calculated("potential_energy", 81, JOULE, "Potential energy m g z"),
-        Output::calculated("energy", 82, JOULE, "Total energy"),
-    ],
-    default_experiment: Experiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01, tolerance: 1e-8 },
-    documentation: Documentation {
-        summary: "A quadrotor as a rigid body of mass m with inertia matrix J about its centre of mass (body axes), four \
-                  rotors at arm length L, driven by the rotor thrusts F1..F4 and reaction torques T1..T4 (seed Problems 2 \
-                  and 3, after Mellinger, Michael and Kumar, Trajectory generation and control for precise aggressive \
-                  maneuvers with quadrotors, IJRR 31(5), 2012). Inertial frame z up, gravity -g along z. The attitude \
-                  is integrated as a unit quaternion, free of the singularity of the Euler-angle kinematics at beta = \
-                  +-pi/2 that flips pass through; the Euler angles alpha, beta, gamma are outputs computed from R, and \
-                  their start values set the initial attitude.",
-        equations: "Problem 3, forces and torques in body axes:\n\
-                    \x20 thrust  F   = F1 + F2 + F3 + F4                       along body z\n\
-                    \x20 torque  tau = (L (F2 - F4), L (F3 - F1), T1 - T2 + T3 - T4)\n\
-                    \n\
-                    Problem 2, translation (velocity in inertial axes):\n\
-                    \x20 r' = v\n\
-                    \x20 m v' = (0, 0, -m g) + R_b^i (0, 0, F)\n\
-                    \n\
-                    Problem 2, rotation (omega the body angular velocity):\n\
-                    \x20 J omega' = tau - omega x (J omega),  J = [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]\n\
-                    \n\
-                    Attitude kinematics, unit quaternion q = (w, x, y, z) instead of the seed's phi' = E^-1(phi) omega:\n\
-                    \x20 q' = 1/2 q * (0, omega) + k (1 - |q|^2) q,   k = 1 1/s   (* the Hamilton product; the last term\n\
-                    \x20      pulls the integrator's norm drift back to |q| = 1 and is zero on it)\n\
-                    \x20 R_b^i = R(q / |q|) = [[1-2(y^2+z^2), 2(xy-wz),     2(xz+wy)    ],\n\
-                    \x20                       [2(xy+wz),     1-2(x^2+z^2), 2(yz-wx)    ],\n\
-                    \x20                       [2(xz-wy),     2(yz+wx),     1-2(x^2+y^2)]]\n\
-                    \n\
-                    Euler angles, Z-X-Y: R_b^i = R_z(alpha) R_x(beta) R_y(gamma), so\n\
-                    \x20 R12 = -sin alpha cos beta, R22 = cos alpha cos beta, R32 = sin beta,\n\
-                    \x20 R31 = -cos beta sin gamma, R33 = cos beta cos gamma:\n\
-                    \x20 alpha = atan2(-R12, R22), beta = atan2(R32, sqrt(R12^2 + R22^2)), gamma = atan2(-R31, R33)\n\
-                    At initialization q = q_z(alpha) * q_x(beta) * q_y(gamma), with q_a(angle) = (cos angle/2, sin angle/2 a).\n\
-                    \n\
-                    kinetic_energy   = 1/2 m v.v + 1/2 omega^T J omega\n\
-                    potential_energy = m g z\n\
-                    energy           = kinetic_energy + potential_energy",
-        parameter_source: "AscTec Hummingbird, the vehicle of the cited paper, as parameterised in RotorPy (S. Folk et al., \
-                           University of Pennsylvania; rotorpy/vehicles/hummingbird_params.py, \
-                           https://github.com/spencerfolk/rotorpy): m = 0.5 kg, J = diag(3.65e-3, 3.68e-3, 7.03e-3) kg.m2 \
-                           (products of inertia 0), rotors 0.17 m from the centre of mass, taken here as the arm length L \
-                           of the seed's plus configuration. Standard gravity 9.81 m/s2. The inputs start at hover: \
-                           each rotor carries m g / 4.",
-    },
-};
 
 /// Problem 3: the total thrust along body z and the torque about the body axes.
-fn thrust_and_torque<T: Scalar>(arm_length: T, u: &[T]) -> (T, Vector3<T>) {
-    let [f1, f2, f3, f4, t1, t2, t3, t4] = unpack(u);
+fn thrust_and_torque<T: Scalar>(arm_length: T, u: &Inputs<T>) -> (T, Vector3<T>) {
+    let Inputs {
+        F1: f1,
+        F2: f2,
+        F3: f3,
+        F4: f4,
+        T1: t1,
+        T2: t2,
+        T3: t3,
+        T4: t4,
+    } = *u;
     // Paired so that four equal hover thrusts sum to exactly 4 F1.
     let thrust = (f1 + f2) + (f3 + f4);
     let torque = Vector3::new(
@@ -194,15 +179,27 @@ fn thrust_and_torque<T: Scalar>(arm_length: T, u: &[T]) -> (T, Vector3<T>) {
 }
 
 /// J, symmetric, from its six entries.
-fn inertia_matrix<T: Scalar>(p: &[T]) -> Matrix3<T> {
-    let [_m, _l, _g, ixx, iyy, izz, ixy, ixz, iyz] = unpack(p);
+fn inertia_matrix<T: Scalar>(p: &Parameters<T>) -> Matrix3<T> {
+    let Parameters {
+        Ixx: ixx,
+        Iyy: iyy,
+        Izz: izz,
+        Ixy: ixy,
+        Ixz: ixz,
+        Iyz: iyz,
+        ..
+    } = *p;
     Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
 }
 
 /// The attitude quaternion q = (w, x, y, z) of a state vector.
-fn attitude<T: Scalar>(x: &[T]) -> Quaternion<T> {
-    let [w, i, j, k] = unpack(&x[9..]);
-    Quaternion::new(w, i, j, k)
+fn attitude<T: Scalar>(x: &States<T>) -> Quaternion<T> {
+    Quaternion::new(
+        x.quaternion_w,
+        x.quaternion_x,
+        x.quaternion_y,
+        x.quaternion_z,
+    )
 }
 
 /// R_b^i of the unit quaternion q / |q|.
@@ -233,12 +230,15 @@ pub fn attitude_of_euler_angles<T: Scalar>(alpha: T, beta: T, gamma: T) -> Quate
 }
 
 impl Model for Quadrotor {
-    const DECLARATION: ModelDeclaration = DECLARATION;
-
-    fn derivatives<T: Scalar>(p: &[T], u: &[T], x: &[T], dx: &mut [T]) {
-        let [m, arm_length, g] = unpack(p);
-        let velocity = Vector3::from_column_slice(&x[3..6]);
-        let omega = Vector3::from_column_slice(&x[6..9]);
+    fn derivatives<T: Scalar>(p: &Parameters<T>, u: &Inputs<T>, x: &States<T>, dx: &mut States<T>) {
+        let Parameters {
+            m,
+            L: arm_length,
+            g,
+            ..
+        } = *p;
+        let velocity = Vector3::new(x.vx, x.vy, x.vz);
+        let omega = Vector3::new(x.omega_x, x.omega_y, x.omega_z);
         let q = attitude(x);
         let rotation = rotation_matrix(&q);
         let (thrust, torque) = thrust_and_torque(arm_length, u);
@@ -256,38 +256,58 @@ impl Model for Quadrotor {
         // Attitude kinematics: q' = 1/2 q * (0, omega), plus the norm restoring term.
         let restoring = T::constant(NORM_RESTORING_RATE) * (T::one() - q.norm_squared());
         let q_rate = q * Quaternion::from_imag(omega) * T::constant(0.5) + q * restoring;
-        dx[..3].copy_from_slice(velocity.as_slice());
-        dx[3..6].copy_from_slice(acceleration.as_slice());
-        dx[6..9].copy_from_slice(angular_acceleration.as_slice());
-        dx[9..].copy_from_slice(&[q_rate.w, q_rate.i, q_rate.j, q_rate.k]);
+        (dx.x, dx.y, dx.z) = (velocity.x, velocity.y, velocity.z);
+        (dx.vx, dx.vy, dx.vz) = (acceleration.x, acceleration.y, acceleration.z);
+        (dx.omega_x, dx.omega_y, dx.omega_z) = (
+            angular_acceleration.x,
+            angular_acceleration.y,
+            angular_acceleration.z,
+        );
+        (
+            dx.quaternion_w,
+            dx.quaternion_x,
+            dx.quaternion_y,
+            dx.quaternion_z,
+        ) = (q_rate.w, q_rate.i, q_rate.j, q_rate.k);
     }
 
-    fn outputs<T: Scalar>(p: &[T], _u: &[T], x: &[T], y: &mut [T]) {
-        let [m, _l, g] = unpack(p);
+    fn outputs<T: Scalar>(p: &Parameters<T>, _u: &Inputs<T>, x: &States<T>, y: &mut Outputs<T>) {
+        let Parameters { m, g, .. } = *p;
         let rotation = rotation_matrix(&attitude(x));
-        y[..3].copy_from_slice(&euler_angles(&rotation));
-        // R11, R12, ..., R33: row-major (nalgebra stores columns).
-        y[3..12].copy_from_slice(rotation.transpose().as_slice());
-        let velocity = Vector3::from_column_slice(&x[3..6]);
-        let omega = Vector3::from_column_slice(&x[6..9]);
+        [y.alpha, y.beta, y.gamma] = euler_angles(&rotation);
+        let r = |row: usize, column: usize| rotation[(row - 1, column - 1)];
+        (y.R11, y.R12, y.R13) = (r(1, 1), r(1, 2), r(1, 3));
+        (y.R21, y.R22, y.R23) = (r(2, 1), r(2, 2), r(2, 3));
+        (y.R31, y.R32, y.R33) = (r(3, 1), r(3, 2), r(3, 3));
+        let velocity = Vector3::new(x.vx, x.vy, x.vz);
+        let omega = Vector3::new(x.omega_x, x.omega_y, x.omega_z);
         let half = T::constant(0.5);
         let kinetic =
             half * m * velocity.norm_squared() + half * omega.dot(&(inertia_matrix(p) * omega));
-        let potential = m * g * x[2];
-        y[12] = kinetic;
-        y[13] = potential;
-        y[14] = kinetic + potential;
+        let potential = m * g * x.z;
+        y.kinetic_energy = kinetic;
+        y.potential_energy = potential;
+        y.energy = kinetic + potential;
     }
 
     /// The quaternion from the Euler angles a host set as start values of alpha, beta, gamma.
-    fn initial_states<T: Scalar>(_p: &[T], _u: &[T], y: &[T], x: &mut [T]) {
-        let [alpha, beta, gamma] = unpack(y);
-        let q = attitude_of_euler_angles(alpha, beta, gamma);
-        x[9..].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    fn initial_states<T: Scalar>(
+        _p: &Parameters<T>,
+        _u: &Inputs<T>,
+        y: &Outputs<T>,
+        x: &mut States<T>,
+    ) {
+        let q = attitude_of_euler_angles(y.alpha, y.beta, y.gamma);
+        (
+            x.quaternion_w,
+            x.quaternion_x,
+            x.quaternion_y,
+            x.quaternion_z,
+        ) = (q.w, q.i, q.j, q.k);
     }
 
     /// J must be positive definite (Sylvester's criterion: its leading minors are positive).
-    fn check_parameters(p: &[f64]) -> Result<(), String> {
+    fn check_parameters(p: &Parameters<f64>) -> Result<(), String> {
         let j = inertia_matrix(p);
         let minors = [
             j[(0, 0)],
@@ -327,14 +347,30 @@ fmu_core::export_fmi2!(Quadrotor);
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fmu_core::View;
     use nalgebra::Rotation3;
 
-    fn default_parameters() -> Vec<f64> {
-        DECLARATION.parameter_starts()
+    const P: Parameters<f64> = Parameters::START;
+    const U: Inputs<f64> = Inputs::START;
+
+    /// The state with the attitude of Euler angles `alpha, beta, gamma` (as initialization
+    /// computes it) and `x` otherwise.
+    fn with_attitude(alpha: f64, beta: f64, gamma: f64, x: States<f64>) -> States<f64> {
+        let y = Outputs {
+            alpha,
+            beta,
+            gamma,
+            ..Outputs::START
+        };
+        let mut x = x;
+        Quadrotor::initial_states(&P, &U, &y, &mut x);
+        x
     }
 
-    fn default_inputs() -> Vec<f64> {
-        DECLARATION.inputs.iter().map(|v| v.start).collect()
+    fn derivatives(x: &States<f64>) -> States<f64> {
+        let mut dx = States::default();
+        Quadrotor::derivatives(&P, &U, x, &mut dx);
+        dx
     }
 
     /// R_z(alpha) R_x(beta) R_y(gamma), each written out as the seed defines it.
@@ -363,7 +399,7 @@ mod tests {
     #[test]
     fn declaration_is_consistent() {
         DECLARATION.check().unwrap();
-        assert!(Quadrotor::check_parameters(&default_parameters()).is_ok());
+        assert!(Quadrotor::check_parameters(&P).is_ok());
     }
 
     #[test]
@@ -406,12 +442,10 @@ mod tests {
 
     #[test]
     fn hover_at_the_default_inputs_is_an_equilibrium() {
-        let p = default_parameters();
-        let mut x = vec![0.0; 13];
-        Quadrotor::initial_states(&p, &default_inputs(), &[0.0; 15], &mut x);
-        let mut dx = vec![1.0; 13];
-        Quadrotor::derivatives(&p, &default_inputs(), &x, &mut dx);
-        assert!(dx.iter().all(|v| v.abs() < 1e-15), "{dx:?}");
+        let x = with_attitude(0.0, 0.0, 0.0, States::START);
+        let mut dx = States::splat(1.0);
+        Quadrotor::derivatives(&P, &U, &x, &mut dx);
+        assert!(dx.as_slice().iter().all(|v| v.abs() < 1e-15), "{dx:?}");
     }
 
     #[test]
@@ -420,22 +454,19 @@ mod tests {
         // Z-X-Y, E = [[-cos beta sin gamma, cos gamma, 0], [sin beta, 0, 1],
         // [cos beta cos gamma, sin gamma, 0]]. The Euler angles of the quaternion moved along
         // q' for a short time change at E^-1 omega.
-        let p = default_parameters();
         let (alpha, beta, gamma) = (0.4, -0.3, 0.7);
         let omega = Vector3::new(0.9, -1.3, 0.5);
-        let mut x = vec![0.0; 13];
-        x[6..9].copy_from_slice(omega.as_slice());
-        Quadrotor::initial_states(&p, &default_inputs(), &[alpha, beta, gamma], &mut x);
-        let mut dx = vec![0.0; 13];
-        Quadrotor::derivatives(&p, &default_inputs(), &x, &mut dx);
+        let spinning = States {
+            omega_x: omega.x,
+            omega_y: omega.y,
+            omega_z: omega.z,
+            ..States::START
+        };
+        let x = with_attitude(alpha, beta, gamma, spinning);
+        let dx = derivatives(&x);
         let h = 1e-6;
         let angles_at = |sign: f64| {
-            let q = Quaternion::new(
-                x[9] + sign * h * dx[9],
-                x[10] + sign * h * dx[10],
-                x[11] + sign * h * dx[11],
-                x[12] + sign * h * dx[12],
-            );
+            let q = attitude(&x) + attitude(&dx) * (sign * h);
             euler_angles(&rotation_matrix(&q))
         };
         let (plus, minus) = (angles_at(1.0), angles_at(-1.0));
@@ -454,32 +485,32 @@ mod tests {
 
     #[test]
     fn norm_drift_of_the_quaternion_is_pulled_back_without_turning_it() {
-        let p = default_parameters();
-        let mut x = vec![0.0; 13];
-        x[9..].copy_from_slice(&[1.1 * 0.6, 1.1 * 0.8, 0.0, 0.0]); // |q| = 1.1
-        let mut dx = vec![0.0; 13];
-        Quadrotor::derivatives(&p, &default_inputs(), &x, &mut dx);
+        let x = States {
+            quaternion_w: 1.1 * 0.6, // |q| = 1.1
+            quaternion_x: 1.1 * 0.8,
+            ..States::START
+        };
+        let dx = derivatives(&x);
         // omega = 0: q' is along q, shrinking it.
-        let q = Vector3::new(x[9], x[10], x[11]);
-        let rate = Vector3::new(dx[9], dx[10], dx[11]);
+        let q = Vector3::new(x.quaternion_w, x.quaternion_x, x.quaternion_y);
+        let rate = Vector3::new(dx.quaternion_w, dx.quaternion_x, dx.quaternion_y);
         assert!(rate.dot(&q) < 0.0 && rate.cross(&q).norm() < 1e-15);
     }
 
     #[test]
     fn inertia_matrix_that_violates_the_triangle_inequality_is_refused() {
-        let mut p = default_parameters();
-        p[5] = p[3] + p[4] + 1e-4; // Izz > Ixx + Iyy, still positive definite
+        let mut p = P;
+        p.Izz = p.Ixx + p.Iyy + 1e-4; // Izz > Ixx + Iyy, still positive definite
         let message = Quadrotor::check_parameters(&p).unwrap_err();
         assert!(message.contains("triangle inequality"), "{message}");
         // A flat body (Izz = Ixx + Iyy) is the limit and admissible.
-        p[5] = p[3] + p[4];
+        p.Izz = p.Ixx + p.Iyy;
         assert!(Quadrotor::check_parameters(&p).is_ok());
     }
 
     #[test]
     fn inertia_matrix_that_is_not_positive_definite_is_refused() {
-        let mut p = default_parameters();
-        p[6] = 5e-3; // Ixy > sqrt(Ixx Iyy)
+        let p = Parameters { Ixy: 5e-3, ..P }; // Ixy > sqrt(Ixx Iyy)
         let message = Quadrotor::check_parameters(&p).unwrap_err();
         assert!(message.contains("positive definite"), "{message}");
     }

@@ -8,10 +8,8 @@ use fmu_core::model::Differentiable;
 use fmu_core::solver::settings::{
     Method, DEFAULT_FIXED_STEP, FIXED_STEP_VALUE_REFERENCE, SOLVER_VALUE_REFERENCE,
 };
-use fmu_core::units::{DIMENSIONLESS, PER_SECOND};
-use fmu_core::{
-    Documentation, Experiment, Initial, Model, ModelDeclaration, Output, Real, Scalar, State,
-};
+use fmu_core::units::DIMENSIONLESS;
+use fmu_core::{Documentation, Experiment, Model, ModelDeclaration, Output, Real, Scalar, State};
 use fmu_host::{Slave, DISCARD, ERROR, OK};
 
 pub struct FiniteTimeBlowUp;
@@ -21,50 +19,52 @@ const DER_X: u32 = 1;
 const Y: u32 = 2;
 const RATE: u32 = 3;
 
-const DECLARATION: ModelDeclaration = ModelDeclaration {
-    name: "FiniteTimeBlowUp",
-    description: "x' = rate x^2: infinite at t = 1 / (rate x(0))",
-    parameters: &[Real::new(
-        "rate",
-        RATE,
-        DIMENSIONLESS,
-        1.0,
-        Rule::Positive,
-        "Growth rate",
-    )],
-    inputs: &[],
-    states: &[State::new(
-        "x",
-        X,
-        DER_X,
-        DIMENSIONLESS,
-        PER_SECOND,
-        Initial::Exact(1.0),
-        "The state",
-    )],
-    outputs: &[Output::calculated("y", Y, DIMENSIONLESS, "y = x")],
-    default_experiment: Experiment {
-        start_time: 0.0,
-        stop_time: 2.0,
-        step_size: 0.25,
-        tolerance: 1e-8,
-    },
-    documentation: Documentation {
-        summary: "Test model",
-        equations: "x' = rate x^2",
-        parameter_source: "none",
-    },
-};
+fmu_core::declare_model! {
+    FiniteTimeBlowUp {
+        description: "x' = rate x^2: infinite at t = 1 / (rate x(0))",
+        parameters @ 3: {
+            rate: Real::new(DIMENSIONLESS, 1.0, Rule::Positive, "Growth rate"),
+        },
+        states @ 0, derivatives @ +1: {
+            x: State::exact(DIMENSIONLESS, 1.0, "The state"),
+        },
+        outputs @ 2: {
+            y: Output::calculated(DIMENSIONLESS, "y = x"),
+        },
+        default_experiment: Experiment {
+            start_time: 0.0,
+            stop_time: 2.0,
+            step_size: 0.25,
+            tolerance: 1e-8,
+        },
+        documentation: Documentation {
+            summary: "Test model",
+            equations: "x' = rate x^2",
+            parameter_source: "none",
+        },
+    }
+}
+
+// The value references the tests use are the declaration's.
+const _: () = assert!(
+    DECLARATION.states[0].value_reference == X
+        && DECLARATION.states[0].derivative_value_reference == DER_X
+        && DECLARATION.outputs[0].value_reference == Y
+        && DECLARATION.parameters[0].value_reference == RATE
+);
 
 impl Model for FiniteTimeBlowUp {
-    const DECLARATION: ModelDeclaration = DECLARATION;
-
-    fn derivatives<T: Differentiable>(p: &[T], _u: &[T], x: &[T], dx: &mut [T]) {
-        dx[0] = p[0] * x[0] * x[0];
+    fn derivatives<T: Differentiable>(
+        p: &Parameters<T>,
+        _u: &Inputs<T>,
+        x: &States<T>,
+        dx: &mut States<T>,
+    ) {
+        dx.x = p.rate * x.x * x.x;
     }
 
-    fn outputs<T: Scalar>(_p: &[T], _u: &[T], x: &[T], y: &mut [T]) {
-        y[0] = x[0];
+    fn outputs<T: Scalar>(_p: &Parameters<T>, _u: &Inputs<T>, x: &States<T>, y: &mut Outputs<T>) {
+        y.y = x.x;
     }
 }
 

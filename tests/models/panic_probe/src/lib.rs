@@ -7,10 +7,9 @@
 //! The physics is a first-order lag, x' = (u - x) / 1 s, so that every state of the
 //! Co-Simulation table a host can reach is reachable here too (a step with u = 1e308 fails).
 
-use fmu_core::units::{DIMENSIONLESS, PER_SECOND};
+use fmu_core::units::DIMENSIONLESS;
 use fmu_core::{
-    Differentiable, Documentation, Experiment, Initial, Model, ModelDeclaration, Output, Real,
-    Rule, Scalar, State,
+    Differentiable, Documentation, Experiment, Model, Output, Real, Rule, Scalar, State,
 };
 
 pub struct PanicProbe;
@@ -21,60 +20,61 @@ pub const PANIC_IN_DERIVATIVES: f64 = 13.0;
 pub const PANIC_WITH_A_NON_STRING_PAYLOAD: f64 = 42.0;
 pub const PANIC_IN_OUTPUTS: f64 = 7.0;
 
-pub const DECLARATION: ModelDeclaration = ModelDeclaration {
-    name: "PanicProbe",
-    description: "Test-only: a first-order lag whose equations panic on request",
-    parameters: &[Real::new(
-        "panic_in_check",
-        0,
-        DIMENSIONLESS,
-        0.0,
-        Rule::NonNegative,
-        "1 makes the parameter check at fmi2ExitInitializationMode panic",
-    )],
-    inputs: &[
-        Real::new("u", 10, DIMENSIONLESS, 0.0, Rule::Finite, "Input the state follows"),
-        Real::new(
-            "panic_in",
-            11,
-            DIMENSIONLESS,
-            0.0,
-            Rule::Finite,
-            "13: the derivatives panic; 42: they panic with a non-string payload; 7: the outputs panic",
-        ),
-    ],
-    states: &[State::new("x", 20, 30, DIMENSIONLESS, PER_SECOND, Initial::Exact(0.0), "Lagging state")],
-    outputs: &[Output::calculated("y", 40, DIMENSIONLESS, "y = x")],
-    default_experiment: Experiment { start_time: 0.0, stop_time: 1.0, step_size: 0.01, tolerance: 1e-6 },
-    documentation: Documentation {
-        summary: "Test-only model: x' = u - x; panics on request.",
-        equations: "x' = u - x, y = x",
-        parameter_source: "none: a test fixture",
-    },
-};
+fmu_core::declare_model! {
+    PanicProbe {
+        description: "Test-only: a first-order lag whose equations panic on request",
+        parameters: {
+            panic_in_check: Real::new(DIMENSIONLESS, 0.0, Rule::NonNegative, "1 makes the parameter check at fmi2ExitInitializationMode panic"),
+        },
+        inputs @ 10: {
+            u: Real::new(DIMENSIONLESS, 0.0, Rule::Finite, "Input the state follows"),
+            panic_in: Real::new(
+                DIMENSIONLESS,
+                0.0,
+                Rule::Finite,
+                "13: the derivatives panic; 42: they panic with a non-string payload; 7: the outputs panic",
+            ),
+        },
+        states @ 20, derivatives @ +10: {
+            x: State::exact(DIMENSIONLESS, 0.0, "Lagging state"),
+        },
+        outputs @ 40: {
+            y: Output::calculated(DIMENSIONLESS, "y = x"),
+        },
+        default_experiment: Experiment { start_time: 0.0, stop_time: 1.0, step_size: 0.01, tolerance: 1e-6 },
+        documentation: Documentation {
+            summary: "Test-only model: x' = u - x; panics on request.",
+            equations: "x' = u - x, y = x",
+            parameter_source: "none: a test fixture",
+        },
+    }
+}
 
 impl Model for PanicProbe {
-    const DECLARATION: ModelDeclaration = DECLARATION;
-
-    fn derivatives<T: Differentiable>(_p: &[T], u: &[T], x: &[T], dx: &mut [T]) {
-        if u[1] == T::constant(PANIC_IN_DERIVATIVES) {
+    fn derivatives<T: Differentiable>(
+        _p: &Parameters<T>,
+        u: &Inputs<T>,
+        x: &States<T>,
+        dx: &mut States<T>,
+    ) {
+        if u.panic_in == T::constant(PANIC_IN_DERIVATIVES) {
             panic!("PanicProbe: derivatives panicked on request");
         }
-        if u[1] == T::constant(PANIC_WITH_A_NON_STRING_PAYLOAD) {
+        if u.panic_in == T::constant(PANIC_WITH_A_NON_STRING_PAYLOAD) {
             std::panic::panic_any(42_u32);
         }
-        dx[0] = u[0] - x[0];
+        dx.x = u.u - x.x;
     }
 
-    fn outputs<T: Scalar>(_p: &[T], u: &[T], x: &[T], y: &mut [T]) {
-        if u[1] == T::constant(PANIC_IN_OUTPUTS) {
+    fn outputs<T: Scalar>(_p: &Parameters<T>, u: &Inputs<T>, x: &States<T>, y: &mut Outputs<T>) {
+        if u.panic_in == T::constant(PANIC_IN_OUTPUTS) {
             panic!("PanicProbe: outputs panicked on request");
         }
-        y[0] = x[0];
+        y.y = x.x;
     }
 
-    fn check_parameters(p: &[f64]) -> Result<(), String> {
-        if p[0] == 1.0 {
+    fn check_parameters(p: &Parameters<f64>) -> Result<(), String> {
+        if p.panic_in_check == 1.0 {
             panic!("PanicProbe: parameter check panicked on request");
         }
         Ok(())
@@ -94,11 +94,24 @@ mod tests {
 
     #[test]
     fn the_equations_panic_only_on_request() {
-        let mut dx = [0.0];
-        PanicProbe::derivatives(&[0.0], &[2.0, 0.0], &[1.0], &mut dx);
-        assert_eq!(dx, [1.0]);
+        let (p, x) = (Parameters::START, States { x: 1.0 });
+        let mut dx = States::default();
+        PanicProbe::derivatives(
+            &p,
+            &Inputs {
+                u: 2.0,
+                panic_in: 0.0,
+            },
+            &x,
+            &mut dx,
+        );
+        assert_eq!(dx.x, 1.0);
         let panicked = std::panic::catch_unwind(|| {
-            PanicProbe::derivatives(&[0.0], &[2.0, PANIC_IN_DERIVATIVES], &[1.0], &mut [0.0])
+            let u = Inputs {
+                u: 2.0,
+                panic_in: PANIC_IN_DERIVATIVES,
+            };
+            PanicProbe::derivatives(&p, &u, &x, &mut States::default())
         });
         assert!(panicked.is_err());
     }
