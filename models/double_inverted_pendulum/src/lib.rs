@@ -85,9 +85,7 @@ impl Lagrangian<COORDINATES> for DoubleInvertedPendulum {
     /// Problem 1: the mass matrix M(q), symmetric positive definite for positive masses and
     /// lengths.
     fn mass_matrix<T: Scalar>(p: &Parameters<T>, q: &States<T>) -> Matrix3<T> {
-        let Parameters {
-            m1, m2, m3, l2, l3, ..
-        } = *p;
+        let Parameters { m1, m2, m3, l2, l3, .. } = *p;
         let States { q2, q3, .. } = *q;
         let zero = T::zero();
         Matrix3::new(
@@ -105,9 +103,7 @@ impl Lagrangian<COORDINATES> for DoubleInvertedPendulum {
 
     /// Problem 1: the tip masses at heights l2 cos q2 and l3 cos q3 above the cart.
     fn potential_energy<T: Scalar>(p: &Parameters<T>, q: &States<T>) -> T {
-        let Parameters {
-            m2, m3, l2, l3, g, ..
-        } = *p;
+        let Parameters { m2, m3, l2, l3, g, .. } = *p;
         let States { q2, q3, .. } = *q;
         g * (m2 * l2 * q2.cos() + m3 * l3 * q3.cos())
     }
@@ -154,12 +150,8 @@ mod tests {
     /// Problem 1's right-hand side f(q, q', tau) of Kane's equations M(q) q'' = f, written out
     /// as the exercise derives it, independently of the Lagrangian form.
     fn kane_forces(p: &Parameters<f64>, x: &States<f64>, u: &Inputs<f64>) -> Vector3<f64> {
-        let Parameters {
-            m2, m3, l2, l3, g, ..
-        } = *p;
-        let States {
-            q2, q3, dq2, dq3, ..
-        } = *x;
+        let Parameters { m2, m3, l2, l3, g, .. } = *p;
+        let States { q2, q3, dq2, dq3, .. } = *x;
         Vector3::new(
             u.tau + m2 * l2 * dq2 * dq2 * q2.sin() + m3 * l3 * dq3 * dq3 * q3.sin(),
             m2 * g * l2 * q2.sin(),
@@ -170,14 +162,7 @@ mod tests {
     #[test]
     fn lagrangian_form_reproduces_kanes_equations_of_problem_1() {
         let p = Parameters::START;
-        let x = States {
-            q1: 0.3,
-            q2: 0.4,
-            q3: -0.7,
-            dq1: 0.2,
-            dq2: 1.1,
-            dq3: -0.5,
-        };
+        let x = States { q1: 0.3, q2: 0.4, q3: -0.7, dq1: 0.2, dq2: 1.1, dq3: -0.5 };
         let u = Inputs { tau: 2.5 };
         let mut dx = States::default();
         DoubleInvertedPendulum::derivatives(&p, &u, &x, &mut dx);

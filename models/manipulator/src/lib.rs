@@ -82,14 +82,7 @@ impl Lagrangian<COORDINATES> for Manipulator {
     /// Problem 4: T = 1/2 (m1 l1^2 + Izz1 + Izz2 + m2 q2^2) q1'^2 + 1/2 m2 q2'^2. Arm 2 turns
     /// with arm 1, so its inertia about its own centre adds to the rotation.
     fn mass_matrix<T: Scalar>(p: &Parameters<T>, q: &States<T>) -> Matrix2<T> {
-        let Parameters {
-            m1,
-            m2,
-            l1,
-            Izz1: izz1,
-            Izz2: izz2,
-            ..
-        } = *p;
+        let Parameters { m1, m2, l1, Izz1: izz1, Izz2: izz2, .. } = *p;
         let States { q2, .. } = *q;
         let rotation_inertia = m1 * l1 * l1 + izz1 + izz2 + m2 * q2 * q2;
         Matrix2::new(rotation_inertia, T::zero(), T::zero(), m2)
@@ -182,28 +175,13 @@ mod tests {
         }
     }
 
-    const X: States<f64> = States {
-        q1: 0.4,
-        q2: 0.7,
-        dq1: -1.3,
-        dq2: 0.6,
-    };
-    const U: Inputs<f64> = Inputs {
-        tau1: 0.8,
-        tau2: -0.3,
-    };
+    const X: States<f64> = States { q1: 0.4, q2: 0.7, dq1: -1.3, dq2: 0.6 };
+    const U: Inputs<f64> = Inputs { tau1: 0.8, tau2: -0.3 };
 
     #[test]
     fn accelerations_satisfy_the_seeds_equations_of_motion() {
         let p = Parameters::START;
-        let Parameters {
-            m1,
-            m2,
-            l1,
-            Izz1: izz1,
-            Izz2: izz2,
-            g,
-        } = p;
+        let Parameters { m1, m2, l1, Izz1: izz1, Izz2: izz2, g } = p;
         let States { q1, q2, dq1, dq2 } = X;
         let mut dx = States::default();
         Manipulator::derivatives(&p, &U, &X, &mut dx);
@@ -213,10 +191,7 @@ mod tests {
             + (m1 * l1 + m2 * q2) * g * q1.cos()
             - U.tau1;
         let slide = m2 * ddq2 - m2 * q2 * dq1 * dq1 + m2 * g * q1.sin() - U.tau2;
-        assert!(
-            joint.abs() < 1e-13 && slide.abs() < 1e-13,
-            "residuals {joint:e}, {slide:e}"
-        );
+        assert!(joint.abs() < 1e-13 && slide.abs() < 1e-13, "residuals {joint:e}, {slide:e}");
         assert_eq!((dx.q1, dx.q2), (X.dq1, X.dq2));
     }
 
@@ -241,9 +216,6 @@ mod tests {
             })
             .sum();
         let power = outputs(&X).power;
-        assert!(
-            (rate - power).abs() < 1e-7,
-            "dE/dt = {rate}, power = {power}"
-        );
+        assert!((rate - power).abs() < 1e-7, "dE/dt = {rate}, power = {power}");
     }
 }

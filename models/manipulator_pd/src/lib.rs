@@ -67,21 +67,8 @@ pub fn gravity_term<T: Scalar>(p: &Parameters<T>, q1: T, q2: T) -> [T; 2] {
 
 impl Model for ManipulatorPd {
     fn outputs<T: Scalar>(p: &Parameters<T>, u: &Inputs<T>, _x: &States<T>, y: &mut Outputs<T>) {
-        let Parameters {
-            kp_q1,
-            kd_q1,
-            kp_q2,
-            kd_q2,
-            ..
-        } = *p;
-        let Inputs {
-            q1,
-            q2,
-            dq1,
-            dq2,
-            q1_ref,
-            q2_ref,
-        } = *u;
+        let Parameters { kp_q1, kd_q1, kp_q2, kd_q2, .. } = *p;
+        let Inputs { q1, q2, dq1, dq2, q1_ref, q2_ref } = *u;
         let [gravity_q1, gravity_q2] = gravity_term(p, q1, q2);
         y.tau1 = kp_q1 * (q1_ref - q1) - kd_q1 * dq1 + gravity_q1;
         y.tau2 = kp_q2 * (q2_ref - q2) - kd_q2 * dq2 + gravity_q2;
@@ -101,14 +88,7 @@ mod tests {
     }
 
     fn at(q1: f64, q2: f64, dq1: f64, dq2: f64, q1_ref: f64, q2_ref: f64) -> Inputs<f64> {
-        Inputs {
-            q1,
-            q2,
-            dq1,
-            dq2,
-            q1_ref,
-            q2_ref,
-        }
+        Inputs { q1, q2, dq1, dq2, q1_ref, q2_ref }
     }
 
     #[test]

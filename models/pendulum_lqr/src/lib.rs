@@ -64,24 +64,8 @@ fmu_core::declare_model! {
 
 /// The feedback of the controller's declaration: tau = -K (x - x_ref), saturated.
 pub fn cart_force<T: Scalar>(p: &Parameters<T>, u: &Inputs<T>) -> T {
-    let Parameters {
-        k_q1,
-        k_q2,
-        k_q3,
-        k_dq1,
-        k_dq2,
-        k_dq3,
-        tau_max,
-    } = *p;
-    let Inputs {
-        q1,
-        q2,
-        q3,
-        dq1,
-        dq2,
-        dq3,
-        q1_ref,
-    } = *u;
+    let Parameters { k_q1, k_q2, k_q3, k_dq1, k_dq2, k_dq3, tau_max } = *p;
+    let Inputs { q1, q2, q3, dq1, dq2, dq3, q1_ref } = *u;
     let cart_error = q1 - q1_ref;
     let unlimited =
         -(k_q1 * cart_error + k_q2 * q2 + k_q3 * q3 + k_dq1 * dq1 + k_dq2 * dq2 + k_dq3 * dq3);
@@ -130,10 +114,7 @@ mod tests {
             + p.k_dq1 * 0.05
             + p.k_dq2 * -0.01
             + p.k_dq3 * 0.02);
-        assert!(
-            expected.abs() < p.tau_max,
-            "the test point must be inside the limit"
-        );
+        assert!(expected.abs() < p.tau_max, "the test point must be inside the limit");
         assert!((cart_force(&p, &u) - expected).abs() < 1e-12);
     }
 
@@ -141,14 +122,8 @@ mod tests {
     fn force_saturates_at_plus_and_minus_tau_max() {
         let p = Parameters::START;
         // k_q1 > 0: a cart far right of its reference is pulled left, and the other way round.
-        let far_right_of_reference = Inputs {
-            q1: 10.0,
-            ..Inputs::START
-        };
-        let far_left_of_reference = Inputs {
-            q1_ref: 10.0,
-            ..Inputs::START
-        };
+        let far_right_of_reference = Inputs { q1: 10.0, ..Inputs::START };
+        let far_left_of_reference = Inputs { q1_ref: 10.0, ..Inputs::START };
         assert_eq!(cart_force(&p, &far_right_of_reference), -p.tau_max);
         assert_eq!(cart_force(&p, &far_left_of_reference), p.tau_max);
     }

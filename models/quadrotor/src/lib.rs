@@ -31,27 +31,17 @@ const HOVER_THRUST: f64 = MASS * GRAVITY / 4.0;
 /// q / |q|, so the attitude never depends on it.
 const NORM_RESTORING_RATE: f64 = 1.0;
 
-const ROTOR_THRUST: Real = Real::new(
-    NEWTON,
-    HOVER_THRUST,
-    Rule::Finite,
-    "Rotor thrust along body z",
-);
-const ROTOR_TORQUE: Real = Real::new(
-    NEWTON_METRE,
-    0.0,
-    Rule::Finite,
-    "Rotor reaction torque about body z",
-);
+const ROTOR_THRUST: Real =
+    Real::new(NEWTON, HOVER_THRUST, Rule::Finite, "Rotor thrust along body z");
+const ROTOR_TORQUE: Real =
+    Real::new(NEWTON_METRE, 0.0, Rule::Finite, "Rotor reaction torque about body z");
 
 const fn euler_angle(description: &'static str) -> Output {
     Output::exact(RADIAN, 0.0, description)
 }
 
-const ROTATION_ENTRY: Output = Output::calculated(
-    DIMENSIONLESS,
-    "Entry of the rotation matrix R_b^i (body to inertial axes)",
-);
+const ROTATION_ENTRY: Output =
+    Output::calculated(DIMENSIONLESS, "Entry of the rotation matrix R_b^i (body to inertial axes)");
 
 fmu_core::declare_model! {
     Quadrotor {
@@ -158,55 +148,27 @@ fmu_core::declare_model! {
 
 /// Problem 3: the total thrust along body z and the torque about the body axes.
 fn thrust_and_torque<T: Scalar>(arm_length: T, u: &Inputs<T>) -> (T, Vector3<T>) {
-    let Inputs {
-        F1: f1,
-        F2: f2,
-        F3: f3,
-        F4: f4,
-        T1: t1,
-        T2: t2,
-        T3: t3,
-        T4: t4,
-    } = *u;
+    let Inputs { F1: f1, F2: f2, F3: f3, F4: f4, T1: t1, T2: t2, T3: t3, T4: t4 } = *u;
     // Paired so that four equal hover thrusts sum to exactly 4 F1.
     let thrust = (f1 + f2) + (f3 + f4);
-    let torque = Vector3::new(
-        arm_length * (f2 - f4),
-        arm_length * (f3 - f1),
-        t1 - t2 + t3 - t4,
-    );
+    let torque = Vector3::new(arm_length * (f2 - f4), arm_length * (f3 - f1), t1 - t2 + t3 - t4);
     (thrust, torque)
 }
 
 /// J, symmetric, from its six entries.
 fn inertia_matrix<T: Scalar>(p: &Parameters<T>) -> Matrix3<T> {
-    let Parameters {
-        Ixx: ixx,
-        Iyy: iyy,
-        Izz: izz,
-        Ixy: ixy,
-        Ixz: ixz,
-        Iyz: iyz,
-        ..
-    } = *p;
+    let Parameters { Ixx: ixx, Iyy: iyy, Izz: izz, Ixy: ixy, Ixz: ixz, Iyz: iyz, .. } = *p;
     Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
 }
 
 /// The attitude quaternion q = (w, x, y, z) of a state vector.
 fn attitude<T: Scalar>(x: &States<T>) -> Quaternion<T> {
-    Quaternion::new(
-        x.quaternion_w,
-        x.quaternion_x,
-        x.quaternion_y,
-        x.quaternion_z,
-    )
+    Quaternion::new(x.quaternion_w, x.quaternion_x, x.quaternion_y, x.quaternion_z)
 }
 
 /// R_b^i of the unit quaternion q / |q|.
 pub fn rotation_matrix<T: Scalar>(q: &Quaternion<T>) -> Matrix3<T> {
-    UnitQuaternion::from_quaternion(*q)
-        .to_rotation_matrix()
-        .into_inner()
+    UnitQuaternion::from_quaternion(*q).to_rotation_matrix().into_inner()
 }
 
 /// The Z-X-Y Euler angles (alpha, beta, gamma) of R = R_z(alpha) R_x(beta) R_y(gamma), with
@@ -231,12 +193,7 @@ pub fn attitude_of_euler_angles<T: Scalar>(alpha: T, beta: T, gamma: T) -> Quate
 
 impl Model for Quadrotor {
     fn derivatives<T: Scalar>(p: &Parameters<T>, u: &Inputs<T>, x: &States<T>, dx: &mut States<T>) {
-        let Parameters {
-            m,
-            L: arm_length,
-            g,
-            ..
-        } = *p;
+        let Parameters { m, L: arm_length, g, .. } = *p;
         let velocity = Vector3::new(x.vx, x.vy, x.vz);
         let omega = Vector3::new(x.omega_x, x.omega_y, x.omega_z);
         let q = attitude(x);
@@ -258,17 +215,10 @@ impl Model for Quadrotor {
         let q_rate = q * Quaternion::from_imag(omega) * T::constant(0.5) + q * restoring;
         (dx.x, dx.y, dx.z) = (velocity.x, velocity.y, velocity.z);
         (dx.vx, dx.vy, dx.vz) = (acceleration.x, acceleration.y, acceleration.z);
-        (dx.omega_x, dx.omega_y, dx.omega_z) = (
-            angular_acceleration.x,
-            angular_acceleration.y,
-            angular_acceleration.z,
-        );
-        (
-            dx.quaternion_w,
-            dx.quaternion_x,
-            dx.quaternion_y,
-            dx.quaternion_z,
-        ) = (q_rate.w, q_rate.i, q_rate.j, q_rate.k);
+        (dx.omega_x, dx.omega_y, dx.omega_z) =
+            (angular_acceleration.x, angular_acceleration.y, angular_acceleration.z);
+        (dx.quaternion_w, dx.quaternion_x, dx.quaternion_y, dx.quaternion_z) =
+            (q_rate.w, q_rate.i, q_rate.j, q_rate.k);
     }
 
     fn outputs<T: Scalar>(p: &Parameters<T>, _u: &Inputs<T>, x: &States<T>, y: &mut Outputs<T>) {
@@ -298,22 +248,13 @@ impl Model for Quadrotor {
         x: &mut States<T>,
     ) {
         let q = attitude_of_euler_angles(y.alpha, y.beta, y.gamma);
-        (
-            x.quaternion_w,
-            x.quaternion_x,
-            x.quaternion_y,
-            x.quaternion_z,
-        ) = (q.w, q.i, q.j, q.k);
+        (x.quaternion_w, x.quaternion_x, x.quaternion_y, x.quaternion_z) = (q.w, q.i, q.j, q.k);
     }
 
     /// J must be positive definite (Sylvester's criterion: its leading minors are positive).
     fn check_parameters(p: &Parameters<f64>) -> Result<(), String> {
         let j = inertia_matrix(p);
-        let minors = [
-            j[(0, 0)],
-            j.fixed_view::<2, 2>(0, 0).determinant(),
-            j.determinant(),
-        ];
+        let minors = [j[(0, 0)], j.fixed_view::<2, 2>(0, 0).determinant(), j.determinant()];
         let rows = [
             [j[(0, 0)], j[(0, 1)], j[(0, 2)]],
             [j[(1, 0)], j[(1, 1)], j[(1, 2)]],
@@ -356,12 +297,7 @@ mod tests {
     /// The state with the attitude of Euler angles `alpha, beta, gamma` (as initialization
     /// computes it) and `x` otherwise.
     fn with_attitude(alpha: f64, beta: f64, gamma: f64, x: States<f64>) -> States<f64> {
-        let y = Outputs {
-            alpha,
-            beta,
-            gamma,
-            ..Outputs::START
-        };
+        let y = Outputs { alpha, beta, gamma, ..Outputs::START };
         let mut x = x;
         Quadrotor::initial_states(&P, &U, &y, &mut x);
         x
@@ -409,16 +345,10 @@ mod tests {
             assert!((q.norm() - 1.0).abs() < 1e-15);
             let r = rotation_matrix(&q);
             let seed = seed_rotation(alpha, beta, gamma);
-            assert!(
-                (r - seed).norm() < 1e-14,
-                "R at {alpha}, {beta}, {gamma}: {r} vs {seed}"
-            );
+            assert!((r - seed).norm() < 1e-14, "R at {alpha}, {beta}, {gamma}: {r} vs {seed}");
             let back = euler_angles(&r);
             for (a, b) in back.iter().zip([alpha, beta, gamma]) {
-                assert!(
-                    (a - b).abs() < 1e-12,
-                    "{back:?} from {alpha}, {beta}, {gamma}"
-                );
+                assert!((a - b).abs() < 1e-12, "{back:?} from {alpha}, {beta}, {gamma}");
             }
         }
     }
@@ -456,12 +386,8 @@ mod tests {
         // q' for a short time change at E^-1 omega.
         let (alpha, beta, gamma) = (0.4, -0.3, 0.7);
         let omega = Vector3::new(0.9, -1.3, 0.5);
-        let spinning = States {
-            omega_x: omega.x,
-            omega_y: omega.y,
-            omega_z: omega.z,
-            ..States::START
-        };
+        let spinning =
+            States { omega_x: omega.x, omega_y: omega.y, omega_z: omega.z, ..States::START };
         let x = with_attitude(alpha, beta, gamma, spinning);
         let dx = derivatives(&x);
         let h = 1e-6;
@@ -476,10 +402,7 @@ mod tests {
         let e = Matrix3::new(-cb * sg, cg, 0.0, sb, 0.0, 1.0, cb * cg, sg, 0.0);
         let expected = e.try_inverse().unwrap() * omega;
         for i in 0..3 {
-            assert!(
-                (rates[i] - expected[i]).abs() < 1e-7,
-                "{rates:?} vs {expected}"
-            );
+            assert!((rates[i] - expected[i]).abs() < 1e-7, "{rates:?} vs {expected}");
         }
     }
 

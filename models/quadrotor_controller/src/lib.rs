@@ -25,11 +25,7 @@ const MASS: f64 = 0.5;
 const GRAVITY: f64 = 9.81;
 
 const fn rotation_entry(start: f64) -> Real {
-    Real::finite(
-        DIMENSIONLESS,
-        start,
-        "Entry of R_b^i, body to inertial axes (from the plant)",
-    )
+    Real::finite(DIMENSIONLESS, start, "Entry of R_b^i, body to inertial axes (from the plant)")
 }
 
 fmu_core::declare_model! {
@@ -202,13 +198,7 @@ impl Model for QuadrotorController {
             u.R31, u.R32, u.R33,
         );
         let omega = Vector3::new(u.omega_x, u.omega_y, u.omega_z);
-        let Inputs {
-            x_ref,
-            y_ref,
-            z_ref,
-            yaw_ref,
-            ..
-        } = *u;
+        let Inputs { x_ref, y_ref, z_ref, yaw_ref, .. } = *u;
 
         // Step 1: desired force, PD on the position error plus gravity feed-forward.
         let position_error = position - Vector3::new(x_ref, y_ref, z_ref);
@@ -251,11 +241,7 @@ mod tests {
     /// Problem 3: thrust, body moments from F1..F4 and T1..T4.
     fn force_and_torque(y: &Outputs<f64>) -> (f64, Vector3<f64>) {
         let l = 0.17;
-        let torque = Vector3::new(
-            l * (y.F2 - y.F4),
-            l * (y.F3 - y.F1),
-            y.T1 - y.T2 + y.T3 - y.T4,
-        );
+        let torque = Vector3::new(l * (y.F2 - y.F4), l * (y.F3 - y.F1), y.T1 - y.T2 + y.T3 - y.T4);
         (y.F1 + y.F2 + y.F3 + y.F4, torque)
     }
 
@@ -280,10 +266,7 @@ mod tests {
 
     #[test]
     fn below_the_setpoint_it_climbs_without_tilting() {
-        let u = Inputs {
-            z_ref: 1.0,
-            ..Inputs::START
-        }; // 1 m above
+        let u = Inputs { z_ref: 1.0, ..Inputs::START }; // 1 m above
         let (thrust, torque) = force_and_torque(&outputs(&u));
         assert!((thrust - (MASS * GRAVITY + 2.0 * 1.0)).abs() < 1e-12);
         assert!(torque.norm() < 1e-12);
@@ -293,46 +276,26 @@ mod tests {
     fn a_setpoint_ahead_in_x_pitches_the_nose_down_about_body_y() {
         // To accelerate along +x the thrust tilts towards +x: a positive rotation about y.
         // (A small step: a large one saturates rotor 1 at zero thrust.)
-        let u = Inputs {
-            x_ref: 0.1,
-            ..Inputs::START
-        };
+        let u = Inputs { x_ref: 0.1, ..Inputs::START };
         let (_, torque) = force_and_torque(&outputs(&u));
-        assert!(
-            torque.y > 0.0 && torque.x.abs() < 1e-12 && torque.z.abs() < 1e-12,
-            "{torque}"
-        );
+        assert!(torque.y > 0.0 && torque.x.abs() < 1e-12 && torque.z.abs() < 1e-12, "{torque}");
     }
 
     #[test]
     fn moments_equal_minus_gains_times_errors_through_the_rotor_map() {
         // A yaw error only: R = R_z(0.1), yaw_ref 0; the yaw moment is -kR_z e_R,z, e_R,z = sin 0.1.
         let (s, c) = (0.1f64.sin(), 0.1f64.cos());
-        let u = Inputs {
-            R11: c,
-            R12: -s,
-            R21: s,
-            R22: c,
-            omega_z: 0.2,
-            ..Inputs::START
-        };
+        let u = Inputs { R11: c, R12: -s, R21: s, R22: c, omega_z: 0.2, ..Inputs::START };
         let (thrust, torque) = force_and_torque(&outputs(&u));
         assert!((thrust - MASS * GRAVITY).abs() < 1e-12);
-        assert!(
-            (torque.z - (-0.7 * s - 0.11 * 0.2)).abs() < 1e-12,
-            "{torque}"
-        );
+        assert!((torque.z - (-0.7 * s - 0.11 * 0.2)).abs() < 1e-12, "{torque}");
     }
 
     #[test]
     fn rotor_thrusts_stay_within_zero_and_the_rotor_limit() {
         // A wild yaw rate asks for negative thrusts on two rotors, and a far setpoint for
         // more than a rotor gives.
-        let u = Inputs {
-            omega_z: 1e3,
-            z_ref: 1e3,
-            ..Inputs::START
-        };
+        let u = Inputs { omega_z: 1e3, z_ref: 1e3, ..Inputs::START };
         let y = outputs(&u);
         for thrust in thrusts(&y) {
             assert!((0.0..=12.5325).contains(&thrust), "{y:?}");
