@@ -1,9 +1,11 @@
 //! `documentation/index.html` of an FMU: the model's equations, variable table, default
-//! parameters and their source, all from the declaration.
+//! parameters and their source, all from the declaration; every variable's row, the
+//! runtime's parameters too, from [`Variable`].
 
-use fmu_core::solver::settings::{self, Method, SolverSettings};
+use fmu_core::solver::settings::{FIXED_STEP, SOLVER};
 use fmu_core::solver::{MAX_INTERNAL_STEPS, MIN_RELATIVE_TOLERANCE};
-use fmu_core::{Initial, ModelDeclaration};
+use fmu_core::variables::{Start, Type, Variable};
+use fmu_core::ModelDeclaration;
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
@@ -32,97 +34,44 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
             escape(description)
         ));
     };
-    for p in decl.parameters {
-        row(
-            p.name,
-            p.value_reference,
-            "parameter",
-            p.unit.name,
-            number(p.start),
-            p.description,
-        );
-    }
-    for u in decl.inputs {
-        row(
-            u.name,
-            u.value_reference,
-            "input",
-            u.unit.name,
-            number(u.start),
-            u.description,
-        );
-    }
-    for s in decl.states {
-        let (causality, start) = match s.initial {
-            Initial::Exact(start) => ("output (state, initial exact)", number(start)),
-            Initial::Calculated => ("local (state, calculated at initialization)", String::new()),
+    for v in Variable::all(decl) {
+        let start = match v.start {
+            Some(Start::Real(value)) => number(value),
+            Some(Start::Enumeration(value)) => value.to_string(),
+            None => String::new(),
+        };
+        let description = match v.kind {
+            Type::Enumeration(declared) => format!(
+                "{} ({})",
+                v.description,
+                declared
+                    .items
+                    .iter()
+                    .map(|item| format!("{} = {}", item.value, item.name))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            Type::Real { .. } => v.description.to_string(),
         };
         row(
-            s.name,
-            s.value_reference,
-            causality,
-            s.unit.name,
+            &v.name.to_string(),
+            v.value_reference,
+            &v.documented_role(),
+            v.unit().map_or("", |u| u.name),
             start,
-            s.description,
-        );
-    }
-    for s in decl.states {
-        let name = format!("der({})", s.name);
-        let description = format!("Time derivative of {}", s.name);
-        row(
-            &name,
-            s.derivative_value_reference,
-            "local",
-            s.derivative_unit.name,
-            String::new(),
             &description,
         );
     }
-    for o in decl.outputs {
-        let (causality, start) = match o.initial {
-            Initial::Exact(start) => ("output (initial exact)", number(start)),
-            Initial::Calculated => ("output (calculated)", String::new()),
-        };
-        row(
-            o.name,
-            o.value_reference,
-            causality,
-            o.unit.name,
-            start,
-            o.description,
-        );
-    }
-    let defaults = SolverSettings::default();
-    row(
-        settings::SOLVER_NAME,
-        settings::SOLVER_VALUE_REFERENCE,
-        "parameter (Enumeration, runtime)",
-        "",
-        defaults.method.value().to_string(),
-        &format!(
-            "{} ({})",
-            settings::SOLVER_DESCRIPTION,
-            Method::ALL
-                .map(|m| format!("{} = {}", m.value(), m.name()))
-                .join(", ")
-        ),
-    );
-    row(
-        settings::FIXED_STEP_NAME,
-        settings::FIXED_STEP_VALUE_REFERENCE,
-        "parameter (runtime)",
-        settings::FIXED_STEP_UNIT.name,
-        number(defaults.fixed_step),
-        settings::FIXED_STEP_DESCRIPTION,
-    );
-    let methods: String = Method::ALL
+    let methods: String = SOLVER
+        .declared_type
+        .items
         .iter()
-        .map(|m| {
+        .map(|item| {
             format!(
                 "<li><code>{}</code> ({}): {}</li>\n",
-                m.name(),
-                m.value(),
-                escape(m.description())
+                item.name,
+                item.value,
+                escape(item.description)
             )
         })
         .collect();
@@ -134,13 +83,13 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
          <table border=\"1\">\n<tr><th>name</th><th>value reference</th><th>causality</th><th>unit</th><th>start / default</th><th>description</th></tr>\n\
          {rows}</table>\n<h2>Default parameters</h2>\n<p>{source}</p>\n\
          <h2>Simulation</h2>\n<p>Default experiment: {start} s to {stop} s, communication step {step} s, tolerance {tolerance}.</p>\n\
-         <p>Inside <code>fmi2DoStep</code> the states are integrated by the method the parameter <code>solver</code> \
+         <p>Inside <code>fmi2DoStep</code> the states are integrated by the method the parameter <code>{solver_name}</code> \
          (value reference {solver_vr}, fmi2SetInteger) selects, before initialization ends:</p>\n<ul>\n{methods}</ul>\n\
          <p>The adaptive methods keep each step's local error of state i below rtol (nominal_i + |x_i|) in the RMS norm, \
          where rtol is the tolerance given to fmi2SetupExperiment or, when the host defines none, the DefaultExperiment \
          tolerance {tolerance} (never below {min_rtol:e}). Their step size carries over from one communication step to the \
          next, and the last internal step lands exactly on each communication point. <code>rk4</code> takes equal internal \
-         steps of at most <code>fixed_step</code> (value reference {fixed_vr}, default {fixed_step} s).</p>\n\
+         steps of at most <code>{fixed_name}</code> (value reference {fixed_vr}, default {fixed_step} s).</p>\n\
          <p>A step that cannot be completed (a non-finite state or derivative, a step size too small to advance time, \
          or more than {max_steps} internal steps in one call) returns fmi2Discard: the instance keeps its last accepted \
          state and time, which fmi2GetRealStatus(fmi2LastSuccessfulTime) reports, and is in state stepFailed.</p>\n\
@@ -156,9 +105,11 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
         stop = e.stop_time,
         step = e.step_size,
         tolerance = e.tolerance,
-        solver_vr = settings::SOLVER_VALUE_REFERENCE,
-        fixed_vr = settings::FIXED_STEP_VALUE_REFERENCE,
-        fixed_step = defaults.fixed_step,
+        solver_name = SOLVER.name,
+        fixed_name = FIXED_STEP.name,
+        solver_vr = SOLVER.value_reference,
+        fixed_vr = FIXED_STEP.value_reference,
+        fixed_step = FIXED_STEP.start,
         min_rtol = MIN_RELATIVE_TOLERANCE,
         max_steps = MAX_INTERNAL_STEPS,
     )

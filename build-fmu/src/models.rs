@@ -14,7 +14,7 @@ const fn entry<M: Model>(package: &'static str) -> Entry {
     Entry {
         package,
         declaration: M::DECLARATION,
-        model_description: fmu_core::xml::model_description::<M>,
+        model_description: fmu_describe::model_description::<M>,
     }
 }
 

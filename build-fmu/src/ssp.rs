@@ -15,7 +15,7 @@
 use std::io;
 use std::path::{Path, PathBuf};
 
-use fmu_core::xml::{base_unit_attributes, element, empty, number, Attributes, Xml};
+use fmu_describe::xml::{base_unit_attributes, element, empty, number, Attributes, Xml};
 use quick_xml::events::{BytesDecl, BytesText, Event};
 use quick_xml::Writer;
 

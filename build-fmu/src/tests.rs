@@ -53,8 +53,17 @@ fn archive_holds_the_binary_under_the_model_identifier() {
 fn guid_changes_when_the_interface_changes() {
     let model = &MODELS[0];
     let (xml, guid) = (model.model_description)();
-    let altered = xml.replacen("unit=\"kg\"", "unit=\"g\"", 1);
-    assert_ne!(fmu_core::xml::guid_of_document(&altered), guid);
+    assert!(xml.contains(&format!("guid=\"{guid}\"")));
+    let mut altered = model.declaration;
+    let mut parameter = altered.parameters[0];
+    parameter.unit.name = "g";
+    altered.parameters = Vec::leak(vec![parameter]);
+    assert_ne!(fmu_core::description::guid_of(&altered), guid.as_bytes());
+    assert_eq!(
+        fmu_core::description::guid_of(&model.declaration),
+        guid.as_bytes(),
+        "the library's constant is the GUID of the declaration"
+    );
     assert_eq!(
         (model.model_description)().1,
         guid,

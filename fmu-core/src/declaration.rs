@@ -1,6 +1,8 @@
 //! The declaration of a model: its variables, their units and value references, and what the
 //! runtime and the modelDescription.xml writer both read. A model writes one
-//! [`ModelDeclaration`] as a `const`; nothing else describes its interface.
+//! [`ModelDeclaration`] as a `const`; nothing else describes its interface. The runtime
+//! declares its own parameters with the same types ([`crate::solver::settings`]); what FMI
+//! makes of each variable is [`crate::variables`].
 
 /// Exponents of the SI base units (plus `rad`) that define a unit, as FMI's `<BaseUnit>` has them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -254,6 +256,53 @@ impl Output {
     }
 }
 
+/// An item of an [`EnumerationType`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Item {
+    pub name: &'static str,
+    pub value: i32,
+    pub description: &'static str,
+}
+
+/// An Enumeration type, a `<SimpleType>` of `<TypeDefinitions>`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnumerationType {
+    pub name: &'static str,
+    pub description: &'static str,
+    pub items: &'static [Item],
+}
+
+impl EnumerationType {
+    /// `Ok` when `value` is an item, else why it is refused, as `= value is not an item ...`
+    /// to follow the variable's name in a log line.
+    pub fn check_value(&self, value: i32) -> Result<(), String> {
+        if self.items.iter().any(|item| item.value == value) {
+            return Ok(());
+        }
+        let items: Vec<String> = self
+            .items
+            .iter()
+            .map(|item| format!("{} = {}", item.value, item.name))
+            .collect();
+        Err(format!(
+            "= {value} is not an item of the enumeration {} ({})",
+            self.name,
+            items.join(", ")
+        ))
+    }
+}
+
+/// An Enumeration parameter (`causality="parameter" variability="fixed" initial="exact"`)
+/// with a start value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Enumeration {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub description: &'static str,
+    pub declared_type: &'static EnumerationType,
+    pub start: i32,
+}
+
 /// `<DefaultExperiment>`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Experiment {
@@ -387,57 +436,5 @@ impl ModelDeclaration {
             }
         }
         units
-    }
-
-    /// Declaration mistakes that would give hosts a broken interface: duplicate value
-    /// references or names, start values that break their own rule. Checked by every
-    /// model's unit tests and by the packager.
-    pub fn check(&self) -> Result<(), String> {
-        let mut refs: Vec<(u32, Slot)> = self.slots().collect();
-        refs.sort_by_key(|(vr, _)| *vr);
-        for pair in refs.windows(2) {
-            if pair[0].0 == pair[1].0 {
-                return Err(format!(
-                    "value reference {} is used by both {} and {}",
-                    pair[0].0,
-                    self.name_of(pair[0].1),
-                    self.name_of(pair[1].1)
-                ));
-            }
-        }
-        let mut names: Vec<String> = self.slots().map(|(_, s)| self.name_of(s)).collect();
-        names.sort();
-        for pair in names.windows(2) {
-            if pair[0] == pair[1] {
-                return Err(format!("variable name {} is declared twice", pair[0]));
-            }
-        }
-        for v in self.parameters.iter().chain(self.inputs) {
-            v.rule
-                .check(v.start)
-                .map_err(|rule| format!("start value {} of {} {}", v.start, v.name, rule))?;
-        }
-        crate::solver::settings::check_reserved(self)?;
-        let tolerance = self.default_experiment.tolerance;
-        if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0) {
-            return Err(format!(
-                "DefaultExperiment tolerance {tolerance} must be in (0, 1): it is the integrator's \
-                 relative tolerance when the host defines none"
-            ));
-        }
-        for s in self.states {
-            if !(s.start_value().is_finite() && s.nominal.is_finite() && s.nominal > 0.0) {
-                return Err(format!(
-                    "state {} needs a finite start and a finite, positive nominal",
-                    s.name
-                ));
-            }
-        }
-        for o in self.outputs {
-            if o.initial.start().is_some_and(|start| !start.is_finite()) {
-                return Err(format!("output {} needs a finite start", o.name));
-            }
-        }
-        Ok(())
     }
 }

@@ -3,8 +3,9 @@
 //! `Dual64` (first order) or `Dual2_64` (second order).
 //!
 //! - Directional derivatives: seed a direction in the knowns, evaluate once, read the tangent
-//!   of each unknown (`fmi2GetDirectionalDerivative`, and the ModelStructure dependencies in
-//!   [`crate::structure`]). While the FMU runs the knowns are parameters, inputs and states;
+//!   of each unknown (`fmi2GetDirectionalDerivative`, and the ModelStructure dependencies
+//!   the packager finds, `fmu-describe`). While the FMU runs the knowns are parameters,
+//!   inputs and states;
 //!   before initialization ends they are parameters, inputs and the exact states and outputs,
 //!   and the calculated states follow from them through `Model::initial_states`.
 //! - Time derivatives along the solution (`fmi2GetRealOutputDerivatives`): with
@@ -19,22 +20,11 @@ use num_dual::{Dual2_64, Dual64};
 
 use crate::declaration::{ModelDeclaration, Slot};
 use crate::model::Model;
+use crate::variables::{is_known, Phase};
 
 /// The highest order of `fmi2GetRealOutputDerivatives` (`maxOutputDerivativeOrder`), and of
 /// the input derivatives `fmi2SetRealInputDerivatives` accepts.
 pub const MAX_DERIVATIVE_ORDER: usize = 2;
-
-/// Whether a variable is a known of directional derivatives: while the FMU runs parameters,
-/// inputs and states; before initialization ends (`initializing`) parameters, inputs and the
-/// states and outputs whose values the host sets (`exact`).
-pub fn is_known(slot: Slot, exact: bool, initializing: bool) -> bool {
-    match slot {
-        Slot::Parameter(_) | Slot::Input(_) => true,
-        Slot::State(_) => exact || !initializing,
-        Slot::Output(_) => exact && initializing,
-        Slot::Derivative(_) => false,
-    }
-}
 
 /// Work arrays for one model, in declaration order.
 pub struct Duals {
@@ -121,7 +111,12 @@ impl Duals {
             Slot::Parameter(_) | Slot::Input(_) => true,
             Slot::Derivative(_) => false,
         };
-        is_known(slot, exact, self.initializing)
+        let phase = if self.initializing {
+            Phase::Initialization
+        } else {
+            Phase::Running
+        };
+        is_known(slot, exact, phase)
     }
 
     /// Adds `amount` to the direction's component along a known; `false` (and nothing

@@ -235,7 +235,8 @@ pub unsafe fn instantiate<M: Model>(
                 M::DECLARATION.name
             ));
         };
-        let expected = crate::xml::guid::<M>();
+        // A constant of this library, computed when it was compiled (crate::description).
+        let expected = crate::description::guid::<M>();
         match c_string(fmu_guid) {
             Some(g) if g.as_bytes() == expected.as_bytes() => {}
             Some(g) => {
@@ -271,7 +272,7 @@ pub unsafe fn instantiate<M: Model>(
             magic: MAGIC,
             instance: Instance::new(logger, resource_location)
                 .for_interface(interface)
-                .with_guid(expected),
+                .with_guid(expected.to_string()),
         });
         component.instance.log_event(|| {
             format!(

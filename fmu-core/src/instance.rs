@@ -18,12 +18,9 @@ use crate::declaration::{ModelDeclaration, Slot};
 use crate::derivatives::{Duals, InputPolynomials};
 use crate::logging::{Category, Logger};
 use crate::model::Model;
-use crate::solver::settings::{
-    check_fixed_step, parse_method, FIXED_STEP_NAME, FIXED_STEP_VALUE_REFERENCE, SOLVER_NAME,
-    SOLVER_VALUE_REFERENCE,
-};
 use crate::solver::{Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
 use crate::states::{InstanceState, Interface};
+use crate::variables::{runtime_enumeration, runtime_real, Phase, Place, Variable};
 
 /// A failed call: the status to return and the one line that says why.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,8 +121,8 @@ pub struct Instance<M: Model> {
     computed_valid: bool,
     pub time: f64,
     pub experiment: ExperimentSetup,
-    /// Value references sorted, for binary search.
-    slots: Vec<(u32, Slot)>,
+    /// Value references of every variable, the runtime's too, sorted for binary search.
+    slots: Vec<(u32, Place)>,
     /// The outputs as the equations give them while the ones with `initial="exact"` still
     /// hold what the host set (before initialization ends).
     computed_outputs: Vec<f64>,
@@ -144,7 +141,9 @@ pub struct Instance<M: Model> {
 impl<M: Model> Instance<M> {
     pub fn new(logger: Logger, resource_location: Option<PathBuf>) -> Instance<M> {
         let decl = &M::DECLARATION;
-        let mut slots: Vec<(u32, Slot)> = decl.slots().collect();
+        let mut slots: Vec<(u32, Place)> = Variable::all(decl)
+            .map(|v| (v.value_reference, v.place))
+            .collect();
         slots.sort_by_key(|(vr, _)| *vr);
         let nominals: Vec<f64> = decl.states.iter().map(|s| s.nominal).collect();
         Instance {
@@ -186,22 +185,65 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn slot(&self, function: &str, vr: u32) -> FmiResult<Slot> {
+    /// Where the variable `vr` lives, refused unless it is a variable of this FMU.
+    fn place(&self, function: &str, vr: u32) -> FmiResult<Place> {
         match self.slots.binary_search_by_key(&vr, |(r, _)| *r) {
             Ok(i) => Ok(self.slots[i].1),
             Err(_) => Err(FmiError::error(format!(
-                "{function}: value reference {vr} is not a Real variable of {}",
+                "{function}: value reference {vr} is not a variable of {}",
                 M::DECLARATION.name
             ))),
         }
     }
 
+    /// The variable `vr`, refused unless it is a Real variable of this FMU.
+    fn real_variable(&self, function: &str, vr: u32) -> FmiResult<Variable<'static>> {
+        let variable = Variable::of(&M::DECLARATION, self.place(function, vr)?);
+        if variable.is_real() {
+            return Ok(variable);
+        }
+        Err(FmiError::error(format!(
+            "{function}: value reference {vr} ({}) is not a Real variable of {}",
+            variable.name,
+            M::DECLARATION.name
+        )))
+    }
+
+    /// The model's slot of `vr`, refused unless it is a variable of the equations.
+    fn slot(&self, function: &str, vr: u32) -> FmiResult<Slot> {
+        let place = self.place(function, vr)?;
+        match place {
+            Place::Model(slot) => Ok(slot),
+            _ => Err(FmiError::error(format!(
+                "{function}: value reference {vr} ({}) is a parameter of the runtime, not a variable \
+                 of the equations of {}",
+                Variable::of(&M::DECLARATION, place).name,
+                M::DECLARATION.name
+            ))),
+        }
+    }
+
+    /// The value of a Real variable.
+    fn real(&self, place: Place) -> f64 {
+        match (place, runtime_real(place)) {
+            (Place::Model(slot), _) => self.values.get(slot),
+            (_, Some(runtime)) => (runtime.get)(&self.solver),
+            _ => f64::NAN,
+        }
+    }
+
+    /// Writes a Real variable's value, already checked against its rule.
+    fn set_real_value(&mut self, place: Place, value: f64) {
+        match (place, runtime_real(place)) {
+            (Place::Model(slot), _) => self.values.set(slot, value),
+            (_, Some(runtime)) => (runtime.set)(&mut self.solver, value),
+            _ => {}
+        }
+    }
+
     /// Whether the variables with `initial="exact"` are still knowns that the host sets.
     pub(crate) fn before_initialization_ends(&self) -> bool {
-        matches!(
-            self.state,
-            InstanceState::Instantiated | InstanceState::InitializationMode
-        )
+        Phase::of(self.state) == Phase::Initialization
     }
 
     /// Brings derivatives and outputs up to date with parameters, inputs and states; before
@@ -315,8 +357,10 @@ impl<M: Model> Instance<M> {
         let decl = &M::DECLARATION;
         self.slots
             .iter()
-            .find(|(_, slot)| !self.values.get(*slot).is_finite())
-            .map(|(_, slot)| decl.name_of(*slot))
+            .find(|(_, place)| {
+                Variable::of(decl, *place).is_real() && !self.real(*place).is_finite()
+            })
+            .map(|(_, place)| Variable::of(decl, *place).name.to_string())
     }
 
     pub fn terminate(&mut self) -> FmiResult {
@@ -360,135 +404,92 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
-        for &vr in vrs.iter().filter(|&&vr| vr != FIXED_STEP_VALUE_REFERENCE) {
-            self.slot("fmi2GetReal", vr)?;
+        for &vr in vrs {
+            self.real_variable("fmi2GetReal", vr)?;
         }
         self.compute();
         for (&vr, value) in vrs.iter().zip(out.iter_mut()) {
-            *value = match vr {
-                FIXED_STEP_VALUE_REFERENCE => self.solver.fixed_step,
-                _ => self.values.get(self.slot("fmi2GetReal", vr)?),
-            };
+            *value = self.real(self.place("fmi2GetReal", vr)?);
         }
         Ok(Status::Ok)
     }
 
-    /// Why a fixed parameter may not be set now.
-    fn check_fixed_parameter_settable(&self) -> Result<(), String> {
-        use InstanceState::*;
-        if matches!(self.state, Instantiated | InitializationMode) {
-            return Ok(());
+    /// The variable `vr`, refused unless it is an Enumeration (Integer) variable of this FMU.
+    fn enumeration_variable(&self, function: &str, vr: u32) -> FmiResult<Variable<'static>> {
+        let decl = &M::DECLARATION;
+        if let Ok(place) = self.place(function, vr) {
+            if runtime_enumeration(place).is_some() {
+                return Ok(Variable::of(decl, place));
+            }
         }
-        Err(format!(
-            "is a fixed parameter; it can be set before initialization ends, not in state {}",
-            self.state.name()
-        ))
-    }
-
-    fn integer_variable(&self, function: &str, vr: u32) -> FmiResult<()> {
-        if vr == SOLVER_VALUE_REFERENCE {
-            return Ok(());
-        }
+        let integers: Vec<String> = Variable::all(decl)
+            .filter(|v| !v.is_real())
+            .map(|v| {
+                format!(
+                    "the Enumeration {} (value reference {})",
+                    v.name, v.value_reference
+                )
+            })
+            .collect();
         Err(FmiError::error(format!(
-            "{function}: value reference {vr} is not an Integer variable of {}; its one Integer variable \
-             is the Enumeration {SOLVER_NAME} (value reference {SOLVER_VALUE_REFERENCE})",
-            M::DECLARATION.name
+            "{function}: value reference {vr} is not an Integer variable of {}; its Integer variables \
+             are {}",
+            decl.name,
+            integers.join(", ")
         )))
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         for &vr in vrs {
-            self.integer_variable("fmi2GetInteger", vr)?;
+            self.enumeration_variable("fmi2GetInteger", vr)?;
         }
-        out.fill(self.solver.method.value());
+        for (&vr, value) in vrs.iter().zip(out.iter_mut()) {
+            let place = self.enumeration_variable("fmi2GetInteger", vr)?.place;
+            *value = runtime_enumeration(place).map_or(0, |e| (e.get)(&self.solver));
+        }
         Ok(Status::Ok)
     }
 
     /// Sets every value or none, like [`Instance::set_real`].
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
-        let mut chosen = None;
         for (&vr, &value) in vrs.iter().zip(values) {
-            self.integer_variable("fmi2SetInteger", vr)?;
-            let method = self
-                .check_fixed_parameter_settable()
-                .and_then(|()| parse_method(value))
+            let variable = self.enumeration_variable("fmi2SetInteger", vr)?;
+            variable
+                .settable(self.state, self.interface)
+                .and_then(|()| variable.check_enumeration(value))
                 .map_err(|why| {
                     FmiError::error(format!(
-                        "fmi2SetInteger: {SOLVER_NAME} (value reference {vr}) {why}"
+                        "fmi2SetInteger: {} (value reference {vr}) {why}",
+                        variable.name
                     ))
                 })?;
-            chosen = Some(method);
         }
-        if let Some(method) = chosen {
-            self.solver.method = method;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let place = self.enumeration_variable("fmi2SetInteger", vr)?.place;
+            if let Some(runtime) = runtime_enumeration(place) {
+                (runtime.set)(&mut self.solver, value);
+            }
         }
         Ok(Status::Ok)
     }
 
-    /// Why a variable may not be set now, or its rule for a value.
-    fn check_settable(&self, slot: Slot, value: f64) -> Result<(), String> {
-        use InstanceState::*;
-        let decl = &M::DECLARATION;
-        let state = self.state;
-        if !decl.is_exact(slot) {
-            return Err("is calculated by the FMU and cannot be set".to_string());
-        }
-        let when_ok = match slot {
-            Slot::Input(_) => matches!(
-                state,
-                Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode
-            ),
-            _ => self.before_initialization_ends(),
-        };
-        if !when_ok {
-            let what = match slot {
-                Slot::Parameter(_) => "a fixed parameter",
-                Slot::State(_) if self.interface == Interface::ModelExchange => {
-                    "a state with initial=\"exact\" (in continuous-time mode, fmi2SetContinuousStates sets it)"
-                }
-                Slot::State(_) => "a state with initial=\"exact\"",
-                _ => "an output with initial=\"exact\"",
-            };
-            return Err(format!(
-                "is {what}; it can be set before initialization ends, not in state {}",
-                state.name()
-            ));
-        }
-        let rule = match slot {
-            Slot::Parameter(i) => decl.parameters[i].rule,
-            Slot::Input(i) => decl.inputs[i].rule,
-            _ => crate::declaration::Rule::Finite,
-        };
-        rule.check_value(value)
-    }
-
     /// Sets every value or none: all are checked before the first is written.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        let decl = &M::DECLARATION;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let (name, rule) = match vr {
-                FIXED_STEP_VALUE_REFERENCE => (
-                    FIXED_STEP_NAME.to_string(),
-                    self.check_fixed_parameter_settable()
-                        .and_then(|()| check_fixed_step(value)),
-                ),
-                _ => {
-                    let slot = self.slot("fmi2SetReal", vr)?;
-                    (decl.name_of(slot), self.check_settable(slot, value))
-                }
-            };
-            rule.map_err(|why| {
-                FmiError::error(format!("fmi2SetReal: {name} (value reference {vr}) {why}"))
-            })?;
+            let variable = self.real_variable("fmi2SetReal", vr)?;
+            variable
+                .settable(self.state, self.interface)
+                .and_then(|()| variable.check_real(value))
+                .map_err(|why| {
+                    FmiError::error(format!(
+                        "fmi2SetReal: {} (value reference {vr}) {why}",
+                        variable.name
+                    ))
+                })?;
         }
         for (&vr, &value) in vrs.iter().zip(values) {
-            match vr {
-                FIXED_STEP_VALUE_REFERENCE => self.solver.fixed_step = value,
-                _ => {
-                    let slot = self.slot("fmi2SetReal", vr)?;
-                    self.values.set(slot, value);
-                }
-            }
+            let place = self.place("fmi2SetReal", vr)?;
+            self.set_real_value(place, value);
         }
         self.computed_valid = false;
         self.integrator.forget_derivative();

@@ -18,7 +18,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::model::{unpack, Differentiable, Scalar};
-use crate::structure::SplitMix;
+use crate::split_mix::SplitMix;
 
 /// A mechanical system with `N` generalized coordinates q and `P` parameters, in the order of
 /// the model's declaration.

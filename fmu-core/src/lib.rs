@@ -4,14 +4,17 @@
 //! [`export_fmi2!`] once; this crate provides the 44 C entry points of Model Exchange and
 //! Co-Simulation in one binary, instances, the call-sequence checks, value access, logging,
 //! the integrator inside `fmi2DoStep`, exact directional and output derivatives (dual
-//! numbers), FMU state snapshots and their serialized form, and the `modelDescription.xml`
-//! writer. It knows no model, and a model never sees a C type.
+//! numbers), FMU state snapshots and their serialized form, the FMI semantics of every
+//! variable ([`variables`]) and the GUID as a compile-time constant ([`description`]). It
+//! knows no model, and a model never sees a C type.
 //!
-//! It is not a host: it does not load FMUs, and not a packager: `build-fmu` zips the files.
+//! It is not a host: it does not load FMUs, and not a packager: `fmu-describe` writes the
+//! `modelDescription.xml` and its ModelStructure, `build-fmu` zips the files.
 
 pub mod c_types;
 pub mod declaration;
 pub mod derivatives;
+pub mod description;
 pub mod ffi;
 pub mod fmu_state;
 pub mod instance;
@@ -20,16 +23,20 @@ pub mod logging;
 pub mod model;
 pub mod resource_location;
 pub mod solver;
+pub mod split_mix;
 pub mod states;
-pub mod structure;
-#[cfg(test)]
-mod test_model;
+/// Small models for the tests of this crate and of the packager's (`fmu-describe`), never
+/// part of an FMU.
+#[cfg(any(test, feature = "test-models"))]
+#[doc(hidden)]
+pub mod test_model;
 pub mod units;
-pub mod xml;
+pub mod variables;
 
 pub use declaration::{
     Documentation, Experiment, Initial, ModelDeclaration, Output, Real, Rule, State,
 };
+pub use description::guid;
 pub use lagrangian::Lagrangian;
 pub use model::{unpack, Differentiable, Model, Scalar};
 

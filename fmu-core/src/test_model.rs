@@ -151,7 +151,9 @@ impl Model for DrivenPendulum {
 }
 
 /// Counts the heap allocations of the current thread, so that a test can pin down that a
-/// call allocates nothing (tests run in parallel threads; each counts its own).
+/// call allocates nothing (tests run in parallel threads; each counts its own). Only in this
+/// crate's own tests: another crate's test binary may have a global allocator of its own.
+#[cfg(test)]
 mod counting_allocator {
     use std::alloc::{GlobalAlloc, Layout, System};
     use std::cell::Cell;
@@ -188,4 +190,5 @@ mod counting_allocator {
     }
 }
 
+#[cfg(test)]
 pub use counting_allocator::allocations_during;

@@ -180,7 +180,7 @@ impl Host {
 }
 
 fn initialized(host: &Host) -> fmi2Component {
-    let c = host.instantiate::<Oscillator>(&crate::xml::guid::<Oscillator>());
+    let c = host.instantiate::<Oscillator>(&crate::guid::<Oscillator>());
     assert!(!c.is_null());
     unsafe {
         assert_eq!(
@@ -211,13 +211,13 @@ fn instantiate_refuses_a_foreign_guid_and_logs_both_guids() {
     assert_eq!(messages.len(), 1);
     assert!(
         messages[0].contains("{not-this-one}")
-            && messages[0].contains(&crate::xml::guid::<Oscillator>())
+            && messages[0].contains(&crate::guid::<Oscillator>())
     );
 }
 
 #[test]
 fn instantiate_refuses_null_callbacks_and_empty_names() {
-    let guid = std::ffi::CString::new(crate::xml::guid::<Oscillator>()).unwrap();
+    let guid = std::ffi::CString::new(crate::guid::<Oscillator>()).unwrap();
     let c = unsafe {
         ffi::instantiate::<Oscillator>(
             c"x".as_ptr(),
@@ -274,7 +274,7 @@ fn instantiate_refuses_null_callbacks_and_empty_names() {
 #[test]
 fn an_illegal_call_is_refused_logged_with_function_and_state_and_moves_to_error() {
     let host = Host::new();
-    let c = host.instantiate::<Oscillator>(&crate::xml::guid::<Oscillator>());
+    let c = host.instantiate::<Oscillator>(&crate::guid::<Oscillator>());
     let status = unsafe { ffi::do_step::<Oscillator>(c, 0.0, 0.1, FMI2_TRUE) };
     assert_eq!(status, Status::Error as i32);
     assert!(host
@@ -302,7 +302,7 @@ fn an_illegal_call_is_refused_logged_with_function_and_state_and_moves_to_error(
 #[test]
 fn a_resource_location_that_is_not_utf8_is_ignored_with_a_warning() {
     let host = Host::new();
-    let guid = std::ffi::CString::new(crate::xml::guid::<Oscillator>()).unwrap();
+    let guid = std::ffi::CString::new(crate::guid::<Oscillator>()).unwrap();
     let c = unsafe {
         ffi::instantiate::<Oscillator>(
             c"osc".as_ptr(),
@@ -327,7 +327,7 @@ fn a_resource_location_that_is_not_utf8_is_ignored_with_a_warning() {
 #[test]
 fn set_real_applies_all_values_or_none() {
     let host = Host::new();
-    let c = host.instantiate::<Oscillator>(&crate::xml::guid::<Oscillator>());
+    let c = host.instantiate::<Oscillator>(&crate::guid::<Oscillator>());
     let vrs = [0u32, 1, 99];
     let values = [9.0, 2.0, 1.0];
     let status = unsafe { ffi::set_real::<Oscillator>(c, vrs.as_ptr(), 3, values.as_ptr()) };
@@ -351,7 +351,7 @@ fn set_real_applies_all_values_or_none() {
 #[test]
 fn physical_nonsense_is_refused_naming_the_parameter_and_the_rule() {
     let host = Host::new();
-    let c = host.instantiate::<Oscillator>(&crate::xml::guid::<Oscillator>());
+    let c = host.instantiate::<Oscillator>(&crate::guid::<Oscillator>());
     for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         let status = unsafe { ffi::set_real::<Oscillator>(c, [1u32].as_ptr(), 1, [bad].as_ptr()) };
         assert_eq!(status, Status::Error as i32, "mass = {bad}");
@@ -519,7 +519,7 @@ fn reset_restores_every_start_value_and_the_same_trajectory_follows() {
 #[test]
 fn a_panic_in_the_model_becomes_fatal_and_only_freeing_remains() {
     let host = Host::new();
-    let c = host.instantiate::<Panicking>(&crate::xml::guid::<Panicking>());
+    let c = host.instantiate::<Panicking>(&crate::guid::<Panicking>());
     unsafe {
         ffi::set_real::<Panicking>(c, [5u32].as_ptr(), 1, [13.0].as_ptr());
         ffi::enter_initialization_mode::<Panicking>(c);
@@ -582,147 +582,4 @@ fn debug_logging_filters_by_declared_category() {
     );
     let declared: Vec<&str> = crate::logging::CATEGORIES.iter().map(|c| c.0).collect();
     assert!(log.iter().all(|m| declared.contains(&m.2.as_str())));
-}
-
-mod xml {
-    use super::*;
-    use quick_xml::events::Event;
-    use quick_xml::Reader;
-
-    /// (element name, attributes) of every element, in document order.
-    fn elements(text: &str) -> Vec<(String, Vec<(String, String)>)> {
-        let mut reader = Reader::from_str(text);
-        let mut out = Vec::new();
-        loop {
-            match reader.read_event().unwrap() {
-                Event::Start(e) | Event::Empty(e) => {
-                    let name = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
-                    let attrs = e
-                        .attributes()
-                        .map(|a| {
-                            let a = a.unwrap();
-                            (
-                                String::from_utf8(a.key.as_ref().to_vec()).unwrap(),
-                                a.unescape_value().unwrap().into_owned(),
-                            )
-                        })
-                        .collect();
-                    out.push((name, attrs));
-                }
-                Event::Eof => return out,
-                _ => {}
-            }
-        }
-    }
-
-    fn attr<'a>(e: &'a (String, Vec<(String, String)>), key: &str) -> Option<&'a str> {
-        e.1.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
-    }
-
-    #[test]
-    fn variables_follow_the_declaration_with_derivatives_pointing_at_their_states() {
-        let (text, guid) = crate::xml::model_description::<Oscillator>();
-        let all = elements(&text);
-        assert_eq!(attr(&all[0], "guid"), Some(guid.as_str()));
-        let names: Vec<&str> = all
-            .iter()
-            .filter(|e| e.0 == "ScalarVariable")
-            .map(|e| attr(e, "name").unwrap())
-            .collect();
-        // The runtime's solver parameters follow the model's own variables.
-        assert_eq!(
-            names,
-            [
-                "k",
-                "mass",
-                "force",
-                "x",
-                "v",
-                "der(x)",
-                "der(v)",
-                "energy",
-                "solver",
-                "fixed_step"
-            ]
-        );
-        let derivatives: Vec<&str> = all.iter().filter_map(|e| attr(e, "derivative")).collect();
-        assert_eq!(derivatives, ["4", "5"]);
-    }
-
-    #[test]
-    fn model_structure_lists_outputs_derivatives_and_initial_unknowns_with_exact_dependencies() {
-        let (text, _) = crate::xml::model_description::<Oscillator>();
-        let all = elements(&text);
-        let section = |name: &str| -> Vec<(String, String)> {
-            let start = all.iter().position(|e| e.0 == name).unwrap();
-            all[start + 1..]
-                .iter()
-                .take_while(|e| e.0 == "Unknown")
-                .map(|e| {
-                    (
-                        attr(e, "index").unwrap().to_string(),
-                        attr(e, "dependencies").unwrap().to_string(),
-                    )
-                })
-                .collect()
-        };
-        let pairs = |v: &[(&str, &str)]| {
-            v.iter()
-                .map(|(a, b)| (a.to_string(), b.to_string()))
-                .collect::<Vec<_>>()
-        };
-        // Indices: k 1, mass 2, force 3, x 4, v 5, der(x) 6, der(v) 7, energy 8.
-        assert_eq!(
-            section("Outputs"),
-            pairs(&[("4", "4"), ("5", "5"), ("8", "4 5")])
-        );
-        assert_eq!(section("Derivatives"), pairs(&[("6", "5"), ("7", "3 4")]));
-        assert_eq!(
-            section("InitialUnknowns"),
-            pairs(&[("6", "5"), ("7", "1 2 3 4"), ("8", "1 2 4 5")])
-        );
-    }
-
-    #[test]
-    fn every_unit_is_defined_once_with_its_base_units() {
-        let (text, _) = crate::xml::model_description::<Oscillator>();
-        let all = elements(&text);
-        let units: Vec<&str> = all
-            .iter()
-            .filter(|e| e.0 == "Unit")
-            .map(|e| attr(e, "name").unwrap())
-            .collect();
-        // "s" is the unit of the runtime's fixed_step.
-        assert_eq!(units, ["N", "kg", "m", "m/s", "m/s2", "J", "s"]);
-        let newton = all
-            .iter()
-            .position(|e| e.0 == "Unit" && attr(e, "name") == Some("N"))
-            .unwrap();
-        assert_eq!(
-            all[newton + 1].1,
-            vec![
-                ("kg".into(), "1".into()),
-                ("m".into(), "1".into()),
-                ("s".into(), "-2".into())
-            ]
-        );
-    }
-
-    #[test]
-    fn the_guid_is_stable_and_follows_the_interface() {
-        assert_eq!(
-            crate::xml::guid::<Oscillator>(),
-            crate::xml::guid::<Oscillator>()
-        );
-        let deps = crate::structure::dependencies::<Oscillator>();
-        let mut changed = Oscillator::DECLARATION;
-        changed.description = "Spring and mass, renamed";
-        let placeholder = "{00000000-0000-0000-0000-000000000000}";
-        let a = crate::xml::write(&Oscillator::DECLARATION, &deps, placeholder).unwrap();
-        let b = crate::xml::write(&changed, &deps, placeholder).unwrap();
-        assert_ne!(
-            crate::xml::guid_of_document(&a),
-            crate::xml::guid_of_document(&b)
-        );
-    }
 }

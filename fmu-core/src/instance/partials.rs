@@ -7,40 +7,9 @@
 use super::{FmiError, FmiResult, Instance};
 use crate::c_types::Status;
 use crate::declaration::Slot;
-use crate::derivatives::{is_known, MAX_DERIVATIVE_ORDER};
+use crate::derivatives::MAX_DERIVATIVE_ORDER;
 use crate::model::Model;
-
-/// Which variables may stand where in a call, and what to call them when one may not.
-struct Role {
-    /// Whether a variable may, given whether the host sets its value (`exact`) and whether
-    /// initialization is still going on.
-    accepts: fn(slot: Slot, exact: bool, initializing: bool) -> bool,
-    name: &'static str,
-}
-
-const KNOWN: Role = Role {
-    accepts: is_known,
-    name: "a known (a state, input or parameter; before initialization ends, a parameter, an \
-           input, or a state or output with initial=\"exact\")",
-};
-const UNKNOWN: Role = Role {
-    accepts: |slot, _, _| matches!(slot, Slot::Derivative(_) | Slot::Output(_) | Slot::State(_)),
-    name: "an unknown (a state derivative, an output or a state)",
-};
-const INPUT: Role = Role {
-    accepts: |slot, _, _| matches!(slot, Slot::Input(_)),
-    name: "an input",
-};
-/// Outputs: the calculated ones and the states exposed as outputs (those with
-/// `initial="exact"`; calculated states are local).
-const OUTPUT: Role = Role {
-    accepts: |slot, exact, _| match slot {
-        Slot::Output(_) => true,
-        Slot::State(_) => exact,
-        _ => false,
-    },
-    name: "an output",
-};
+use crate::variables::{Phase, Role, Variable, INPUT, KNOWN, OUTPUT, UNKNOWN};
 
 impl<M: Model> Instance<M> {
     /// The slot of `vr`, refused unless it has `role`; `argument` names the host's array.
@@ -51,16 +20,14 @@ impl<M: Model> Instance<M> {
         vr: u32,
         role: &Role,
     ) -> FmiResult<Slot> {
-        let decl = &M::DECLARATION;
-        let slot = self.slot(function, vr)?;
-        if (role.accepts)(slot, decl.is_exact(slot), self.before_initialization_ends()) {
-            return Ok(slot);
+        let variable = Variable::of(&M::DECLARATION, self.place(function, vr)?);
+        match variable.slot() {
+            Some(slot) if (role.accepts)(&variable, Phase::of(self.state)) => Ok(slot),
+            _ => Err(FmiError::error(format!(
+                "{function}: {argument} {vr} ({}) is not {}",
+                variable.name, role.name
+            ))),
         }
-        Err(FmiError::error(format!(
-            "{function}: {argument} {vr} ({}) is not {}",
-            decl.name_of(slot),
-            role.name
-        )))
     }
 
     /// The directional derivative of the unknowns (state derivatives, outputs, states) in

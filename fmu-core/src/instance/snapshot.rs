@@ -5,7 +5,7 @@ use super::{FmiError, FmiResult, Instance};
 use crate::c_types::{Status, FMI2_CO_SIMULATION, FMI2_MODEL_EXCHANGE};
 use crate::fmu_state::{self, Fields, Measure, Reader};
 use crate::model::Model;
-use crate::solver::settings::check_fixed_step;
+use crate::solver::settings::{FIXED_STEP, SOLVER};
 use crate::solver::Method;
 use crate::states::{InstanceState, Interface};
 
@@ -41,8 +41,10 @@ impl<M: Model> Instance<M> {
             }
         }
         // The runtime's solver parameters and what the integrator carries between steps.
-        f.member("solver", &mut self.solver.method, &Method::ALL);
-        f.ruled_real("fixed_step", &mut self.solver.fixed_step, &check_fixed_step);
+        f.member(SOLVER.name, &mut self.solver.method, &Method::ALL);
+        f.ruled_real(FIXED_STEP.name, &mut self.solver.fixed_step, &|v| {
+            FIXED_STEP.rule.check_value(v)
+        });
         f.real(
             "integrator step size",
             &mut self.integrator.carried_mut().next_step,

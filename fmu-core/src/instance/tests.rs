@@ -119,7 +119,7 @@ fn a_payload_with_a_value_its_rule_refuses_is_refused_although_its_checksum_hold
     crate::fmu_state::finish(&mut forged);
     refused(
         inst.restore_fmu_state("test", &forged),
-        "fixed_step = -1 is refused: it must be finite and > 0",
+        "fixed_step = -1 is refused: it must be > 0",
     );
     // A parameter is checked against its own rule: k > 0 (the first payload real after the
     // header fields: mode 4 + state 4 + time 8 + tolerance 12 + start 8 + stop 12 bytes).

@@ -1,13 +1,16 @@
-//! The solver choice as two parameters that the runtime adds to every model: the Enumeration
-//! `solver` (fmi2Get/SetInteger) and the Real `fixed_step` [s] (fmi2Get/SetReal). Both are
-//! `causality="parameter" variability="fixed" initial="exact"`: they can be set while the
-//! instance is instantiated or in initialization mode.
+//! The solver choice as two parameters that the runtime adds to every model, declared with the
+//! same types as a model's own variables: the Enumeration [`SOLVER`] (fmi2Get/SetInteger) and
+//! the Real [`FIXED_STEP`] [s] (fmi2Get/SetReal), both parameters, so `causality="parameter"
+//! variability="fixed" initial="exact"`: they can be set while the instance is instantiated or
+//! in initialization mode. [`RUNTIME_REALS`] and [`RUNTIME_ENUMERATIONS`] list them with where
+//! an instance keeps their values; [`crate::variables`] gives them their FMI semantics like
+//! every other variable.
 //!
 //! Their value references are reserved: a model's own value references stay below
 //! [`FIRST_RESERVED_VALUE_REFERENCE`], and its variable names differ from these two
 //! ([`ModelDeclaration::check`](crate::ModelDeclaration::check) enforces both).
 
-use crate::declaration::{ModelDeclaration, Unit};
+use crate::declaration::{Enumeration, EnumerationType, Item, Real, Rule};
 use crate::units::SECOND;
 
 /// Value references from here up belong to the runtime, never to a model.
@@ -17,18 +20,79 @@ pub const SOLVER_VALUE_REFERENCE: u32 = FIRST_RESERVED_VALUE_REFERENCE;
 /// The Real `fixed_step`.
 pub const FIXED_STEP_VALUE_REFERENCE: u32 = FIRST_RESERVED_VALUE_REFERENCE + 1;
 
-pub const SOLVER_NAME: &str = "solver";
-pub const FIXED_STEP_NAME: &str = "fixed_step";
-/// The `<SimpleType>` of `solver` in `<TypeDefinitions>`.
-pub const SOLVER_TYPE_NAME: &str = "Solver";
-pub const SOLVER_DESCRIPTION: &str =
-    "Integrator inside fmi2DoStep; the adaptive ones keep the local error below the experiment's relative \
-     tolerance (fmi2SetupExperiment, else the DefaultExperiment tolerance) times (nominal + |x|) of each state";
-pub const SOLVER_TYPE_DESCRIPTION: &str = "Integration method used inside fmi2DoStep";
-pub const FIXED_STEP_DESCRIPTION: &str =
+const fn item(method: Method) -> Item {
+    Item {
+        name: method.name(),
+        value: method as i32,
+        description: method.description(),
+    }
+}
+
+/// The `<SimpleType>` of `solver` in `<TypeDefinitions>`: the items of [`Method::ALL`].
+pub const SOLVER_TYPE: EnumerationType = EnumerationType {
+    name: "Solver",
+    description: "Integration method used inside fmi2DoStep",
+    items: &[
+        item(Method::Dopri5),
+        item(Method::Dop853),
+        item(Method::Rk4),
+    ],
+};
+
+/// The runtime parameter `solver`.
+pub const SOLVER: Enumeration = Enumeration {
+    name: "solver",
+    value_reference: SOLVER_VALUE_REFERENCE,
+    description: "Integrator inside fmi2DoStep; the adaptive ones keep the local error below the experiment's relative \
+     tolerance (fmi2SetupExperiment, else the DefaultExperiment tolerance) times (nominal + |x|) of each state",
+    declared_type: &SOLVER_TYPE,
+    start: Method::DEFAULT as i32,
+};
+
+/// The runtime parameter `fixed_step` [s].
+pub const FIXED_STEP: Real = Real::new(
+    "fixed_step",
+    FIXED_STEP_VALUE_REFERENCE,
+    SECOND,
+    DEFAULT_FIXED_STEP,
+    Rule::Positive,
     "Largest internal step of the fixed-step method (rk4), shortened to land exactly on each communication point; \
-     must be finite and > 0";
-pub const FIXED_STEP_UNIT: Unit = SECOND;
+     must be finite and > 0",
+);
+
+/// A Real parameter of the runtime and where an instance keeps its value.
+pub struct RuntimeReal {
+    pub declared: &'static Real,
+    pub get: fn(&SolverSettings) -> f64,
+    /// Writes a value that obeys the declared rule.
+    pub set: fn(&mut SolverSettings, f64),
+}
+
+/// An Enumeration parameter of the runtime and where an instance keeps its value.
+pub struct RuntimeEnumeration {
+    pub declared: &'static Enumeration,
+    pub get: fn(&SolverSettings) -> i32,
+    /// Writes a value that is an item of the declared type.
+    pub set: fn(&mut SolverSettings, i32),
+}
+
+/// The runtime's Real parameters, in ModelVariables order (after the enumerations).
+pub const RUNTIME_REALS: &[RuntimeReal] = &[RuntimeReal {
+    declared: &FIXED_STEP,
+    get: |s| s.fixed_step,
+    set: |s, value| s.fixed_step = value,
+}];
+
+/// The runtime's Enumeration parameters, in ModelVariables order (after the model's own).
+pub const RUNTIME_ENUMERATIONS: &[RuntimeEnumeration] = &[RuntimeEnumeration {
+    declared: &SOLVER,
+    get: |s| s.method.value(),
+    set: |s, value| {
+        if let Some(method) = Method::from_value(value) {
+            s.method = method;
+        }
+    },
+}];
 
 /// The default largest internal step of fixed-step Runge–Kutta 4 [s].
 pub const DEFAULT_FIXED_STEP: f64 = 1e-3;
@@ -54,7 +118,7 @@ impl Method {
         Method::ALL.into_iter().find(|m| m.value() == value)
     }
 
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Method::Dopri5 => "dopri5",
             Method::Dop853 => "dop853",
@@ -62,7 +126,7 @@ impl Method {
         }
     }
 
-    pub fn description(self) -> &'static str {
+    pub const fn description(self) -> &'static str {
         match self {
             Method::Dopri5 => {
                 "Dormand-Prince 5(4), adaptive step size with error control (6 evaluations per step)"
@@ -90,51 +154,9 @@ impl Default for SolverSettings {
     fn default() -> SolverSettings {
         SolverSettings {
             method: Method::DEFAULT,
-            fixed_step: DEFAULT_FIXED_STEP,
+            fixed_step: FIXED_STEP.start,
         }
     }
-}
-
-/// The rule of `solver`, as a message naming the value, or the method.
-pub fn parse_method(value: i32) -> Result<Method, String> {
-    Method::from_value(value).ok_or_else(|| {
-        let items: Vec<String> = Method::ALL
-            .iter()
-            .map(|m| format!("{} = {}", m.value(), m.name()))
-            .collect();
-        format!(
-            "= {value} is not an item of the enumeration {SOLVER_TYPE_NAME} ({})",
-            items.join(", ")
-        )
-    })
-}
-
-/// The rule of `fixed_step`.
-pub fn check_fixed_step(value: f64) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(format!("= {value} is refused: it must be finite and > 0"))
-    }
-}
-
-/// A model must leave the reserved value references and the two names to the runtime.
-pub fn check_reserved(decl: &ModelDeclaration) -> Result<(), String> {
-    for (vr, slot) in decl.slots() {
-        let name = decl.name_of(slot);
-        if vr >= FIRST_RESERVED_VALUE_REFERENCE {
-            return Err(format!(
-                "value reference {vr} of {name} is reserved for the runtime's solver parameters \
-                 (a model's value references must be below {FIRST_RESERVED_VALUE_REFERENCE})"
-            ));
-        }
-        if name == SOLVER_NAME || name == FIXED_STEP_NAME {
-            return Err(format!(
-                "variable name {name} is reserved for the runtime's solver parameters"
-            ));
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -144,22 +166,36 @@ mod tests {
     #[test]
     fn enumeration_values_round_trip_and_unknown_values_are_refused_with_the_items() {
         for m in Method::ALL {
-            assert_eq!(parse_method(m.value()), Ok(m));
+            assert_eq!(Method::from_value(m.value()), Some(m));
+            assert!(SOLVER_TYPE.check_value(m.value()).is_ok());
         }
-        let why = parse_method(7).unwrap_err();
+        let why = SOLVER_TYPE.check_value(7).unwrap_err();
         assert!(
             why.contains("= 7") && why.contains("1 = dopri5") && why.contains("3 = rk4"),
             "{why}"
         );
-        assert!(parse_method(0).is_err());
+        assert!(SOLVER_TYPE.check_value(0).is_err());
+    }
+
+    #[test]
+    fn the_declared_items_are_the_methods_and_the_declared_starts_the_defaults() {
+        let items: Vec<(i32, &str)> = SOLVER_TYPE
+            .items
+            .iter()
+            .map(|i| (i.value, i.name))
+            .collect();
+        let methods: Vec<(i32, &str)> = Method::ALL.iter().map(|m| (m.value(), m.name())).collect();
+        assert_eq!(items, methods);
+        let defaults = SolverSettings::default();
+        assert_eq!(SOLVER.start, defaults.method.value());
+        assert_eq!(FIXED_STEP.start, DEFAULT_FIXED_STEP);
     }
 
     #[test]
     fn fixed_step_must_be_finite_and_positive() {
-        assert!(check_fixed_step(1e-4).is_ok());
+        assert!(FIXED_STEP.rule.check_value(1e-4).is_ok());
         for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
-            let why = check_fixed_step(bad).unwrap_err();
-            assert!(why.contains("finite and > 0"), "{why}");
+            assert!(FIXED_STEP.rule.check_value(bad).is_err(), "{bad}");
         }
     }
 }

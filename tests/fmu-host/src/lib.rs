@@ -257,7 +257,7 @@ impl Slave {
             component_environment: &*log as *const RefCell<Vec<LogLine>> as *mut c_void,
         });
         let name = CString::new("fmu-host").ok()?;
-        let guid = CString::new(fmu_core::xml::guid::<M>()).ok()?;
+        let guid = CString::new(fmu_core::guid::<M>()).ok()?;
         // SAFETY: valid strings and callbacks that outlive the instance.
         let component = unsafe {
             (api.instantiate)(

@@ -274,8 +274,13 @@ fn non_positive_or_non_finite_fixed_steps_are_refused_and_change_nothing() {
             status,
             &[
                 "fmi2SetReal: fixed_step (value reference 1000000001)",
-                &format!("= {bad}"),
-                "finite and > 0",
+                &format!("= {bad} is refused"),
+                // The rule of fixed_step is Rule::Positive, as for a model's positive parameters.
+                if bad.is_finite() {
+                    "it must be > 0"
+                } else {
+                    "it must be finite"
+                },
             ],
         );
         let mut v = [0.0; 2];

@@ -26,8 +26,8 @@ pub fn quiet_callbacks() -> fmi2CallbackFunctions {
     }
 }
 
-/// The GUID of model `M`, computed once: it takes longer than one fuzz input.
+/// The GUID of model `M` (a constant of the library) as a C string, made once.
 pub fn guid<M: Model>() -> &'static CString {
     static GUID: OnceLock<CString> = OnceLock::new();
-    GUID.get_or_init(|| CString::new(fmu_core::xml::guid::<M>()).unwrap_or_default())
+    GUID.get_or_init(|| CString::new(fmu_core::guid::<M>()).unwrap_or_default())
 }

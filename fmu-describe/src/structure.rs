@@ -13,9 +13,10 @@
 //! Anything else is `dependent`, which is always a correct description: a factor that only
 //! depends on parameters ("fixed") is reported as `dependent` too.
 
-use crate::declaration::Slot;
-use crate::derivatives::Duals;
-use crate::model::Model;
+use fmu_core::declaration::Slot;
+use fmu_core::derivatives::Duals;
+use fmu_core::split_mix::SplitMix;
+use fmu_core::Model;
 
 /// How a known enters an unknown (`dependenciesKind`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,24 +58,6 @@ pub struct Dependencies {
     /// Per state, at initialization: the knowns of initialization a calculated state is
     /// computed from (for an exact state, itself).
     pub initial_states: Vec<Vec<Dependency>>,
-}
-
-/// A small deterministic generator: the XML must not change from one build to the next.
-pub(crate) struct SplitMix(pub(crate) u64);
-
-impl SplitMix {
-    fn next_unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// In [-1, 1).
-    pub(crate) fn next_signed(&mut self) -> f64 {
-        2.0 * self.next_unit() - 1.0
-    }
 }
 
 /// Eight pseudo-random points and one near the start values.
@@ -241,7 +224,7 @@ pub fn dependencies<M: Model>() -> Dependencies {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_model::{DrivenPendulum, Toy};
+    use fmu_core::test_model::{DrivenPendulum, Toy};
     use Kind::{Constant, Dependent};
 
     const A: Slot = Slot::Parameter(0);

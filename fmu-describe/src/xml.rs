@@ -1,46 +1,21 @@
-//! The `modelDescription.xml` writer. Everything in it comes from a [`ModelDeclaration`] and
-//! the dependency structure of the model's own equations; the GUID is a hash of the rest of
-//! the document, so a binary and an XML of different interfaces can never pair.
+//! The `modelDescription.xml` writer. Everything in it comes from a [`ModelDeclaration`]
+//! through [`Variable`] (the FMI semantics of every variable, the runtime's too), the
+//! runtime's [`CAPABILITIES`], and the dependency structure of the model's own equations; the
+//! GUID is the library's compile-time constant ([`fmu_core::guid`]), so a binary and an XML
+//! of different interfaces can never pair.
 
 use std::io;
 
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
-use sha2::{Digest, Sha256};
 
-use crate::declaration::{BaseUnit, Initial, ModelDeclaration, Slot, Unit};
-use crate::derivatives::MAX_DERIVATIVE_ORDER;
-use crate::logging::CATEGORIES;
-use crate::model::Model;
-use crate::solver::settings::{self, Method, SolverSettings};
+use fmu_core::declaration::{BaseUnit, ModelDeclaration, Slot, Unit};
+use fmu_core::description::{CAPABILITIES, GENERATION_TOOL};
+use fmu_core::logging::CATEGORIES;
+use fmu_core::variables::{Start, Type, Variable};
+use fmu_core::Model;
+
 use crate::structure::{dependencies, Dependencies, Dependency, Kind};
-
-/// What the FMU implements, as the `<ModelExchange>` and `<CoSimulation>` elements declare it.
-#[derive(Clone, Copy, Debug)]
-pub struct Capabilities {
-    pub can_get_and_set_fmu_state: bool,
-    pub can_serialize_fmu_state: bool,
-    pub provides_directional_derivative: bool,
-    /// Co-Simulation: inputs are extrapolated inside a step with the derivatives set by
-    /// `fmi2SetRealInputDerivatives` (orders 1 to [`MAX_DERIVATIVE_ORDER`]).
-    pub can_interpolate_inputs: bool,
-    pub max_output_derivative_order: usize,
-    /// Model Exchange: `fmi2CompletedIntegratorStep` never asks for an event, so a host may
-    /// skip it.
-    pub completed_integrator_step_not_needed: bool,
-}
-
-/// The capabilities of this runtime: every optional part of FMI 2.0 but asynchronous steps.
-pub const CAPABILITIES: Capabilities = Capabilities {
-    can_get_and_set_fmu_state: true,
-    can_serialize_fmu_state: true,
-    provides_directional_derivative: true,
-    can_interpolate_inputs: true,
-    max_output_derivative_order: MAX_DERIVATIVE_ORDER,
-    completed_integrator_step_not_needed: true,
-};
-
-const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
 
 /// The attributes of one element, in the order they are written.
 pub type Attributes = Vec<(&'static str, String)>;
@@ -81,32 +56,14 @@ pub fn element(
     Ok(())
 }
 
-/// The GUID of a model: a SHA-256 of its model description, formatted as a UUID.
-pub fn guid_of_document(document_without_guid: &str) -> String {
-    let hash = Sha256::digest(document_without_guid.as_bytes());
-    let hex: String = hash.iter().take(16).map(|b| format!("{b:02x}")).collect();
-    format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &hex[0..8],
-        &hex[8..12],
-        &hex[12..16],
-        &hex[16..20],
-        &hex[20..32]
-    )
-}
-
 /// The model's `modelDescription.xml` and its GUID.
 pub fn model_description<M: Model>() -> (String, String) {
-    let decl = &M::DECLARATION;
+    let guid = fmu_core::guid::<M>();
     let deps = dependencies::<M>();
-    let document = write(decl, &deps, GUID_PLACEHOLDER).unwrap_or_default();
-    let guid = guid_of_document(&document);
-    (document.replacen(GUID_PLACEHOLDER, &guid, 1), guid)
-}
-
-/// The GUID the model's XML carries.
-pub fn guid<M: Model>() -> String {
-    model_description::<M>().1
+    (
+        write(&M::DECLARATION, &deps, guid).unwrap_or_default(),
+        guid.to_string(),
+    )
 }
 
 /// The non-zero exponents of a unit, as the attributes of a `<BaseUnit>` (FMI's and SSP's
@@ -152,30 +109,47 @@ fn real_attributes(unit: &Unit) -> Attributes {
     attrs
 }
 
-fn variable(xml: &mut Xml, head: Attributes, real: Attributes) -> io::Result<()> {
-    element(xml, "ScalarVariable", &head, |xml| {
-        empty(xml, "Real", &real)
+/// One `<ScalarVariable>` with its type element, every attribute as [`Variable`] gives it.
+fn scalar_variable(xml: &mut Xml, v: &Variable) -> io::Result<()> {
+    let mut head: Attributes = vec![
+        ("name", v.name.to_string()),
+        ("valueReference", v.value_reference.to_string()),
+    ];
+    if !v.description.is_empty() {
+        head.push(("description", v.description.to_string()));
+    }
+    head.push(("causality", v.causality.name().to_string()));
+    head.push(("variability", v.variability.name().to_string()));
+    if let Some(initial) = v.initial {
+        head.push(("initial", initial.name().to_string()));
+    }
+    let start = |attrs: &mut Attributes| match v.start {
+        Some(Start::Real(value)) => attrs.push(("start", number(value))),
+        Some(Start::Enumeration(value)) => attrs.push(("start", value.to_string())),
+        None => {}
+    };
+    element(xml, "ScalarVariable", &head, |xml| match v.kind {
+        Type::Real {
+            unit,
+            nominal,
+            derivative_of,
+        } => {
+            let mut real = real_attributes(&unit);
+            if let Some(state) = derivative_of {
+                real.push(("derivative", state.to_string()));
+            }
+            start(&mut real);
+            if let Some(nominal) = nominal {
+                real.push(("nominal", number(nominal)));
+            }
+            empty(xml, "Real", &real)
+        }
+        Type::Enumeration(declared) => {
+            let mut enumeration: Attributes = vec![("declaredType", declared.name.to_string())];
+            start(&mut enumeration);
+            empty(xml, "Enumeration", &enumeration)
+        }
     })
-}
-
-fn head(
-    name: String,
-    vr: u32,
-    description: &str,
-    causality: &str,
-    variability: &str,
-    initial: Option<&str>,
-) -> Attributes {
-    let mut attrs: Attributes = vec![("name", name), ("valueReference", vr.to_string())];
-    if !description.is_empty() {
-        attrs.push(("description", description.to_string()));
-    }
-    attrs.push(("causality", causality.to_string()));
-    attrs.push(("variability", variability.to_string()));
-    if let Some(initial) = initial {
-        attrs.push(("initial", initial.to_string()));
-    }
-    attrs
 }
 
 fn unknown(
@@ -200,58 +174,41 @@ fn unknown(
     )
 }
 
-/// `<TypeDefinitions>`: the Enumeration of the runtime's `solver` parameter.
-fn solver_type_definition(xml: &mut Xml) -> io::Result<()> {
+/// `<TypeDefinitions>`: the Enumeration types of the variables (the runtime's `solver`).
+fn type_definitions(xml: &mut Xml, decl: &ModelDeclaration) -> io::Result<()> {
+    let mut types = Vec::new();
+    for v in Variable::all(decl) {
+        if let Type::Enumeration(declared) = v.kind {
+            if !types
+                .iter()
+                .any(|t: &&fmu_core::declaration::EnumerationType| t.name == declared.name)
+            {
+                types.push(declared);
+            }
+        }
+    }
     element(xml, "TypeDefinitions", &vec![], |xml| {
-        let simple_type = vec![
-            ("name", settings::SOLVER_TYPE_NAME.to_string()),
-            ("description", settings::SOLVER_TYPE_DESCRIPTION.to_string()),
-        ];
-        element(xml, "SimpleType", &simple_type, |xml| {
-            element(xml, "Enumeration", &vec![], |xml| {
-                for method in Method::ALL {
-                    let item = vec![
-                        ("name", method.name().to_string()),
-                        ("value", method.value().to_string()),
-                        ("description", method.description().to_string()),
-                    ];
-                    empty(xml, "Item", &item)?;
-                }
-                Ok(())
-            })
-        })
+        for declared in types {
+            let simple_type = vec![
+                ("name", declared.name.to_string()),
+                ("description", declared.description.to_string()),
+            ];
+            element(xml, "SimpleType", &simple_type, |xml| {
+                element(xml, "Enumeration", &vec![], |xml| {
+                    for item in declared.items {
+                        let item = vec![
+                            ("name", item.name.to_string()),
+                            ("value", item.value.to_string()),
+                            ("description", item.description.to_string()),
+                        ];
+                        empty(xml, "Item", &item)?;
+                    }
+                    Ok(())
+                })
+            })?;
+        }
+        Ok(())
     })
-}
-
-/// The runtime's parameters `solver` and `fixed_step`, after the model's own variables.
-fn solver_variables(xml: &mut Xml) -> io::Result<()> {
-    let defaults = SolverSettings::default();
-    let h = head(
-        settings::SOLVER_NAME.to_string(),
-        settings::SOLVER_VALUE_REFERENCE,
-        settings::SOLVER_DESCRIPTION,
-        "parameter",
-        "fixed",
-        Some("exact"),
-    );
-    element(xml, "ScalarVariable", &h, |xml| {
-        let enumeration = vec![
-            ("declaredType", settings::SOLVER_TYPE_NAME.to_string()),
-            ("start", defaults.method.value().to_string()),
-        ];
-        empty(xml, "Enumeration", &enumeration)
-    })?;
-    let h = head(
-        settings::FIXED_STEP_NAME.to_string(),
-        settings::FIXED_STEP_VALUE_REFERENCE,
-        settings::FIXED_STEP_DESCRIPTION,
-        "parameter",
-        "fixed",
-        Some("exact"),
-    );
-    let mut real = real_attributes(&settings::FIXED_STEP_UNIT);
-    real.push(("start", number(defaults.fixed_step)));
-    variable(xml, h, real)
 }
 
 /// Writes the document with `guid` in its `guid` attribute.
@@ -264,10 +221,7 @@ pub fn write(decl: &ModelDeclaration, deps: &Dependencies, guid: &str) -> io::Re
         ("modelName", decl.name.to_string()),
         ("guid", guid.to_string()),
         ("description", decl.description.to_string()),
-        (
-            "generationTool",
-            concat!("fmu-core ", env!("CARGO_PKG_VERSION")).to_string(),
-        ),
+        ("generationTool", GENERATION_TOOL.to_string()),
         ("variableNamingConvention", "structured".to_string()),
         ("numberOfEventIndicators", "0".to_string()),
     ];
@@ -315,19 +269,21 @@ pub fn write(decl: &ModelDeclaration, deps: &Dependencies, guid: &str) -> io::Re
             ]),
         )?;
         element(xml, "UnitDefinitions", &vec![], |xml| {
-            let mut units = decl.units();
-            if !units
-                .iter()
-                .any(|u| u.name == settings::FIXED_STEP_UNIT.name)
-            {
-                units.push(settings::FIXED_STEP_UNIT);
+            // Every unit a variable uses, each once: the model's in their order of first use
+            // in the declaration (a state's unit, then its derivative's), then the runtime's.
+            let mut units: Vec<Unit> = decl.units();
+            let runtime = Variable::all(decl).filter(|v| v.is_runtime());
+            for unit in runtime.filter_map(|v| v.unit()) {
+                if !units.iter().any(|u| u.name == unit.name) {
+                    units.push(unit);
+                }
             }
             for unit in units {
                 unit_element(xml, &unit)?;
             }
             Ok(())
         })?;
-        solver_type_definition(xml)?;
+        type_definitions(xml, decl)?;
         element(xml, "LogCategories", &vec![], |xml| {
             for (name, description) in CATEGORIES {
                 empty(
@@ -353,92 +309,10 @@ pub fn write(decl: &ModelDeclaration, deps: &Dependencies, guid: &str) -> io::Re
             ],
         )?;
         element(xml, "ModelVariables", &vec![], |xml| {
-            for p in decl.parameters {
-                let mut real = real_attributes(&p.unit);
-                real.push(("start", number(p.start)));
-                let h = head(
-                    p.name.to_string(),
-                    p.value_reference,
-                    p.description,
-                    "parameter",
-                    "fixed",
-                    Some("exact"),
-                );
-                variable(xml, h, real)?;
+            for v in Variable::all(decl) {
+                scalar_variable(xml, &v)?;
             }
-            for u in decl.inputs {
-                let mut real = real_attributes(&u.unit);
-                real.push(("start", number(u.start)));
-                variable(
-                    xml,
-                    head(
-                        u.name.to_string(),
-                        u.value_reference,
-                        u.description,
-                        "input",
-                        "continuous",
-                        None,
-                    ),
-                    real,
-                )?;
-            }
-            for s in decl.states {
-                let mut real = real_attributes(&s.unit);
-                // An exact state is the output a host sets the initial condition through; a
-                // calculated one is internal.
-                let (causality, initial) = match s.initial {
-                    Initial::Exact(start) => {
-                        real.push(("start", number(start)));
-                        ("output", "exact")
-                    }
-                    Initial::Calculated => ("local", "calculated"),
-                };
-                real.push(("nominal", number(s.nominal)));
-                let h = head(
-                    s.name.to_string(),
-                    s.value_reference,
-                    s.description,
-                    causality,
-                    "continuous",
-                    Some(initial),
-                );
-                variable(xml, h, real)?;
-            }
-            for (i, s) in decl.states.iter().enumerate() {
-                let mut real = real_attributes(&s.derivative_unit);
-                real.push(("derivative", decl.index_of(Slot::State(i)).to_string()));
-                let description = format!("Time derivative of {}", s.name);
-                let name = format!("der({})", s.name);
-                let h = head(
-                    name,
-                    s.derivative_value_reference,
-                    &description,
-                    "local",
-                    "continuous",
-                    Some("calculated"),
-                );
-                variable(xml, h, real)?;
-            }
-            for o in decl.outputs {
-                let mut real = real_attributes(&o.unit);
-                let initial = match o.initial {
-                    Initial::Exact(start) => {
-                        real.push(("start", number(start)));
-                        "exact"
-                    }
-                    Initial::Calculated => "calculated",
-                };
-                let h = head(
-                    o.name.to_string(),
-                    o.value_reference,
-                    o.description,
-                    "output",
-                    "continuous",
-                    Some(initial),
-                );
-                variable(xml, h, real)?;
-            }
-            solver_variables(xml)
+            Ok(())
         })?;
         element(xml, "ModelStructure", &vec![], |xml| {
             element(xml, "Outputs", &vec![], |xml| {

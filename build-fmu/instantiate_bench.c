@@ -1,0 +1,88 @@
+/*
+ * What an instance costs a native host: `cargo xtask bench` (build-fmu/src/bench.rs) compiles
+ * this file and runs it on each model's shared library.
+ *
+ *   instantiate_bench LIB GUID PAIRS
+ *       loads LIB with dlopen, as a simulator does; measures the resident set size just
+ *       before and just after the first fmi2Instantiate (Co-Simulation), frees that instance,
+ *       then times PAIRS of fmi2Instantiate + fmi2FreeInstance in 7 batches and prints
+ *       "INSTANTIATE ns_per_pair_median first_instance_rss_kib".
+ *
+ * The FMI types come from the standard's headers (fmpy ships them; -I that folder).
+ */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "fmi2FunctionTypes.h"
+
+#define BATCHES 7
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
+                   fmi2String message, ...) {
+    (void)env;
+    (void)name;
+    (void)category;
+    if (status >= fmi2Error) fprintf(stderr, "instantiate_bench: %s\n", message);
+}
+
+static const fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
+
+static void die(const char *what) {
+    fprintf(stderr, "instantiate_bench: %s\n", what);
+    exit(2);
+}
+
+static long rss_kib(void) {
+    long pages_total = 0, pages_resident = 0;
+    FILE *f = fopen("/proc/self/statm", "r");
+    if (!f || fscanf(f, "%ld %ld", &pages_total, &pages_resident) != 2) die("/proc/self/statm");
+    fclose(f);
+    return pages_resident * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+static double now_ns(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec * 1e9 + (double)t.tv_nsec;
+}
+
+static int by_value(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int main(int argc, char **argv) {
+    if (argc != 4) die("usage: instantiate_bench LIB GUID PAIRS");
+    const char *guid = argv[2];
+    long pairs = atol(argv[3]);
+    if (pairs <= 0) die("PAIRS must be > 0");
+    void *library = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!library) die(dlerror());
+    fmi2InstantiateTYPE *instantiate = (fmi2InstantiateTYPE *)dlsym(library, "fmi2Instantiate");
+    fmi2FreeInstanceTYPE *free_instance = (fmi2FreeInstanceTYPE *)dlsym(library, "fmi2FreeInstance");
+    if (!instantiate || !free_instance) die("fmi2Instantiate or fmi2FreeInstance missing");
+
+    long before = rss_kib();
+    fmi2Component first = instantiate("bench", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
+    long after = rss_kib();
+    if (!first) die("fmi2Instantiate returned NULL");
+    free_instance(first);
+
+    double per_pair[BATCHES];
+    for (int b = 0; b < BATCHES; b++) {
+        double start = now_ns();
+        for (long i = 0; i < pairs; i++) {
+            fmi2Component c = instantiate("bench", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
+            if (!c) die("fmi2Instantiate returned NULL");
+            free_instance(c);
+        }
+        per_pair[b] = (now_ns() - start) / (double)pairs;
+    }
+    qsort(per_pair, BATCHES, sizeof per_pair[0], by_value);
+    printf("INSTANTIATE %.0f %ld\n", per_pair[BATCHES / 2], after - before);
+    return 0;
+}

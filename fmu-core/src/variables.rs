@@ -1,0 +1,690 @@
+//! What FMI 2.0 makes of each variable, in one place: for every variable of an FMU, the model's
+//! own (from its [`ModelDeclaration`]) and the runtime's (`solver`, `fixed_step`, declared in
+//! [`crate::solver::settings`] with the same types), [`Variable`] answers its XML attributes
+//! (causality, variability, initial, start, type), whether a setter may write it in a
+//! call-sequence state, whether it is a known or an unknown in each [`Phase`] (directional
+//! derivatives, ModelStructure), and how the documentation names its role. The instance, the
+//! XML writer and the documentation ask it; none of them has a case of its own for a kind of
+//! variable.
+//!
+//! ModelVariables order: parameters, inputs, states, state derivatives, outputs, then the
+//! runtime's enumerations and reals.
+
+use std::fmt;
+
+use crate::declaration::{
+    Enumeration, EnumerationType, Initial, ModelDeclaration, Real, Rule, Slot, Unit,
+};
+use crate::solver::settings::{
+    RuntimeEnumeration, RuntimeReal, FIRST_RESERVED_VALUE_REFERENCE, RUNTIME_ENUMERATIONS,
+    RUNTIME_REALS,
+};
+use crate::states::{InstanceState, Interface};
+
+/// Where a variable's value lives: in the model's values, or among the runtime's parameters
+/// (an index into [`RUNTIME_ENUMERATIONS`] or [`RUNTIME_REALS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Place {
+    Model(Slot),
+    RuntimeEnumeration(usize),
+    RuntimeReal(usize),
+}
+
+/// FMI's `causality`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+    Local,
+}
+
+impl Causality {
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        }
+    }
+}
+
+/// FMI's `variability` (the two this runtime has).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Continuous,
+}
+
+impl Variability {
+    pub fn name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// FMI's `initial` attribute (inputs have none).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InitialKind {
+    Exact,
+    Calculated,
+}
+
+impl InitialKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            InitialKind::Exact => "exact",
+            InitialKind::Calculated => "calculated",
+        }
+    }
+}
+
+/// A start value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    Real(f64),
+    Enumeration(i32),
+}
+
+/// The type element of a `<ScalarVariable>`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Type {
+    Real {
+        unit: Unit,
+        /// A state's typical magnitude.
+        nominal: Option<f64>,
+        /// A state derivative: the ModelVariables index (1-based) of its state.
+        derivative_of: Option<usize>,
+    },
+    Enumeration(&'static EnumerationType),
+}
+
+/// When a variable is read or differentiated: before initialization ends (the exact states
+/// and outputs are knowns the host sets) or after.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Initialization,
+    Running,
+}
+
+impl Phase {
+    pub fn of(state: InstanceState) -> Phase {
+        match state {
+            InstanceState::Instantiated | InstanceState::InitializationMode => {
+                Phase::Initialization
+            }
+            _ => Phase::Running,
+        }
+    }
+}
+
+/// A variable's name: its own, or `der(state)`; written without allocating.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Name<'a> {
+    Plain(&'a str),
+    Derivative(&'a str),
+}
+
+impl fmt::Display for Name<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Name::Plain(name) => f.write_str(name),
+            Name::Derivative(state) => write!(f, "der({state})"),
+        }
+    }
+}
+
+/// A variable's description: its own, or that of a state derivative.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Description<'a> {
+    Plain(&'a str),
+    DerivativeOf(&'a str),
+}
+
+impl Description<'_> {
+    pub fn is_empty(&self) -> bool {
+        matches!(self, Description::Plain(""))
+    }
+}
+
+impl fmt::Display for Description<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Description::Plain(text) => f.write_str(text),
+            Description::DerivativeOf(state) => write!(f, "Time derivative of {state}"),
+        }
+    }
+}
+
+/// Whether a model variable is a known of directional derivatives and of the ModelStructure:
+/// while the FMU runs parameters, inputs and states; before initialization ends parameters,
+/// inputs and the states and outputs whose values the host sets (`exact`).
+pub fn is_known(slot: Slot, exact: bool, phase: Phase) -> bool {
+    let initializing = phase == Phase::Initialization;
+    match slot {
+        Slot::Parameter(_) | Slot::Input(_) => true,
+        Slot::State(_) => exact || !initializing,
+        Slot::Output(_) => exact && initializing,
+        Slot::Derivative(_) => false,
+    }
+}
+
+/// One variable of an FMU and everything FMI says about it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variable<'a> {
+    pub place: Place,
+    pub name: Name<'a>,
+    pub value_reference: u32,
+    pub description: Description<'a>,
+    /// The 1-based ModelVariables index.
+    pub index: usize,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<InitialKind>,
+    pub start: Option<Start>,
+    pub kind: Type,
+    /// What a host may set (Real variables; an Enumeration's rule is its items).
+    pub rule: Rule,
+}
+
+fn real_parameter(place: Place, index: usize, p: &Real) -> Variable<'_> {
+    Variable {
+        place,
+        name: Name::Plain(p.name),
+        value_reference: p.value_reference,
+        description: Description::Plain(p.description),
+        index,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(InitialKind::Exact),
+        start: Some(Start::Real(p.start)),
+        kind: Type::Real {
+            unit: p.unit,
+            nominal: None,
+            derivative_of: None,
+        },
+        rule: p.rule,
+    }
+}
+
+fn enumeration_parameter(place: Place, index: usize, e: &Enumeration) -> Variable<'_> {
+    Variable {
+        place,
+        name: Name::Plain(e.name),
+        value_reference: e.value_reference,
+        description: Description::Plain(e.description),
+        index,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(InitialKind::Exact),
+        start: Some(Start::Enumeration(e.start)),
+        kind: Type::Enumeration(e.declared_type),
+        rule: Rule::Finite,
+    }
+}
+
+fn initial_of(initial: Initial) -> (InitialKind, Option<Start>) {
+    match initial {
+        Initial::Exact(start) => (InitialKind::Exact, Some(Start::Real(start))),
+        Initial::Calculated => (InitialKind::Calculated, None),
+    }
+}
+
+impl<'a> Variable<'a> {
+    /// The variable at `place` of the FMU of `decl`.
+    pub fn of(decl: &'a ModelDeclaration, place: Place) -> Variable<'a> {
+        let (np, nu, nx, ny) = (
+            decl.parameters.len(),
+            decl.inputs.len(),
+            decl.states.len(),
+            decl.outputs.len(),
+        );
+        let model_variables = np + nu + 2 * nx + ny;
+        let slot = match place {
+            Place::Model(slot) => slot,
+            Place::RuntimeEnumeration(i) => {
+                return enumeration_parameter(
+                    place,
+                    model_variables + 1 + i,
+                    RUNTIME_ENUMERATIONS[i].declared,
+                )
+            }
+            Place::RuntimeReal(i) => {
+                return real_parameter(
+                    place,
+                    model_variables + RUNTIME_ENUMERATIONS.len() + 1 + i,
+                    RUNTIME_REALS[i].declared,
+                )
+            }
+        };
+        let index = decl.index_of(slot);
+        let real = |unit: Unit| Type::Real {
+            unit,
+            nominal: None,
+            derivative_of: None,
+        };
+        match slot {
+            Slot::Parameter(i) => real_parameter(place, index, &decl.parameters[i]),
+            Slot::Input(i) => {
+                let u = &decl.inputs[i];
+                Variable {
+                    place,
+                    name: Name::Plain(u.name),
+                    value_reference: u.value_reference,
+                    description: Description::Plain(u.description),
+                    index,
+                    causality: Causality::Input,
+                    variability: Variability::Continuous,
+                    initial: None,
+                    start: Some(Start::Real(u.start)),
+                    kind: real(u.unit),
+                    rule: u.rule,
+                }
+            }
+            Slot::State(i) => {
+                let s = &decl.states[i];
+                let (initial, start) = initial_of(s.initial);
+                // An exact state is the output a host sets the initial condition through; a
+                // calculated one is internal.
+                let causality = match initial {
+                    InitialKind::Exact => Causality::Output,
+                    InitialKind::Calculated => Causality::Local,
+                };
+                Variable {
+                    place,
+                    name: Name::Plain(s.name),
+                    value_reference: s.value_reference,
+                    description: Description::Plain(s.description),
+                    index,
+                    causality,
+                    variability: Variability::Continuous,
+                    initial: Some(initial),
+                    start,
+                    kind: Type::Real {
+                        unit: s.unit,
+                        nominal: Some(s.nominal),
+                        derivative_of: None,
+                    },
+                    rule: Rule::Finite,
+                }
+            }
+            Slot::Derivative(i) => {
+                let s = &decl.states[i];
+                Variable {
+                    place,
+                    name: Name::Derivative(s.name),
+                    value_reference: s.derivative_value_reference,
+                    description: Description::DerivativeOf(s.name),
+                    index,
+                    causality: Causality::Local,
+                    variability: Variability::Continuous,
+                    initial: Some(InitialKind::Calculated),
+                    start: None,
+                    kind: Type::Real {
+                        unit: s.derivative_unit,
+                        nominal: None,
+                        derivative_of: Some(decl.index_of(Slot::State(i))),
+                    },
+                    rule: Rule::Finite,
+                }
+            }
+            Slot::Output(i) => {
+                let o = &decl.outputs[i];
+                let (initial, start) = initial_of(o.initial);
+                Variable {
+                    place,
+                    name: Name::Plain(o.name),
+                    value_reference: o.value_reference,
+                    description: Description::Plain(o.description),
+                    index,
+                    causality: Causality::Output,
+                    variability: Variability::Continuous,
+                    initial: Some(initial),
+                    start,
+                    kind: real(o.unit),
+                    rule: Rule::Finite,
+                }
+            }
+        }
+    }
+
+    /// Every variable of the FMU of `decl`, in ModelVariables order.
+    pub fn all(decl: &'a ModelDeclaration) -> impl Iterator<Item = Variable<'a>> + 'a {
+        decl.slots()
+            .map(|(_, slot)| Place::Model(slot))
+            .chain((0..RUNTIME_ENUMERATIONS.len()).map(Place::RuntimeEnumeration))
+            .chain((0..RUNTIME_REALS.len()).map(Place::RuntimeReal))
+            .map(move |place| Variable::of(decl, place))
+    }
+
+    /// The model's slot, for a variable of the equations.
+    pub fn slot(&self) -> Option<Slot> {
+        match self.place {
+            Place::Model(slot) => Some(slot),
+            _ => None,
+        }
+    }
+
+    /// A parameter of the runtime rather than of the model's equations.
+    pub fn is_runtime(&self) -> bool {
+        self.slot().is_none()
+    }
+
+    pub fn is_real(&self) -> bool {
+        matches!(self.kind, Type::Real { .. })
+    }
+
+    pub fn unit(&self) -> Option<Unit> {
+        match self.kind {
+            Type::Real { unit, .. } => Some(unit),
+            Type::Enumeration(_) => None,
+        }
+    }
+
+    /// Whether the host sets the value (until initialization ends, for states and outputs):
+    /// parameters, inputs, and states and outputs with `initial="exact"`.
+    pub fn is_exact(&self) -> bool {
+        self.causality == Causality::Input || self.initial == Some(InitialKind::Exact)
+    }
+
+    /// `Ok` when fmi2SetReal or fmi2SetInteger may write the variable in `state`, else why
+    /// not (to follow the variable's name in a log line). FMI 2.0.4 §3.2.3 and §4.2.4: inputs
+    /// in every state but the terminal ones, fixed parameters and exact states and outputs
+    /// until initialization ends, calculated variables never.
+    pub fn settable(&self, state: InstanceState, interface: Interface) -> Result<(), String> {
+        use InstanceState::*;
+        if !self.is_exact() {
+            return Err("is calculated by the FMU and cannot be set".to_string());
+        }
+        let when_ok = match self.causality {
+            Causality::Input => matches!(
+                state,
+                Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode
+            ),
+            _ => Phase::of(state) == Phase::Initialization,
+        };
+        if when_ok {
+            return Ok(());
+        }
+        let what = match (self.causality, self.slot()) {
+            (Causality::Parameter, _) => "a fixed parameter",
+            (_, Some(Slot::State(_))) if interface == Interface::ModelExchange => {
+                "a state with initial=\"exact\" (in continuous-time mode, fmi2SetContinuousStates sets it)"
+            }
+            (_, Some(Slot::State(_))) => "a state with initial=\"exact\"",
+            _ => "an output with initial=\"exact\"",
+        };
+        Err(format!(
+            "is {what}; it can be set before initialization ends, not in state {}",
+            state.name()
+        ))
+    }
+
+    /// `Ok` when `value` obeys the variable's rule, else why not.
+    pub fn check_real(&self, value: f64) -> Result<(), String> {
+        self.rule.check_value(value)
+    }
+
+    /// `Ok` when `value` is an item of the variable's Enumeration type, else why not.
+    pub fn check_enumeration(&self, value: i32) -> Result<(), String> {
+        match self.kind {
+            Type::Enumeration(declared) => declared.check_value(value),
+            Type::Real { .. } => Err("is not an Enumeration".to_string()),
+        }
+    }
+
+    /// A known of directional derivatives and of the ModelStructure in `phase`
+    /// ([`is_known`]); the runtime's parameters are no variables of the equations.
+    pub fn is_known(&self, phase: Phase) -> bool {
+        self.slot()
+            .is_some_and(|slot| is_known(slot, self.is_exact(), phase))
+    }
+
+    /// An unknown of directional derivatives: a state derivative, an output or a state.
+    pub fn is_unknown(&self) -> bool {
+        matches!(
+            self.slot(),
+            Some(Slot::Derivative(_) | Slot::Output(_) | Slot::State(_))
+        )
+    }
+
+    /// An output: a calculated output or a state exposed as one (`initial="exact"`).
+    pub fn is_output(&self) -> bool {
+        self.causality == Causality::Output
+    }
+
+    /// The variable's role as the documentation's variable table names it.
+    pub fn documented_role(&self) -> String {
+        let runtime = if self.is_runtime() { ", runtime" } else { "" };
+        match (self.slot(), self.kind) {
+            (None, Type::Enumeration(_)) => format!("parameter (Enumeration{runtime})"),
+            (None, _) => "parameter (runtime)".to_string(),
+            (Some(Slot::State(_)), _) => match self.initial {
+                Some(InitialKind::Exact) => "output (state, initial exact)".to_string(),
+                _ => "local (state, calculated at initialization)".to_string(),
+            },
+            (Some(Slot::Output(_)), _) => match self.initial {
+                Some(InitialKind::Exact) => "output (initial exact)".to_string(),
+                _ => "output (calculated)".to_string(),
+            },
+            _ => self.causality.name().to_string(),
+        }
+    }
+}
+
+/// Which variables may stand where in a call, and what to call them when one may not.
+pub struct Role {
+    pub accepts: fn(&Variable, Phase) -> bool,
+    pub name: &'static str,
+}
+
+/// The knowns of fmi2GetDirectionalDerivative.
+pub const KNOWN: Role = Role {
+    accepts: |v, phase| v.is_known(phase),
+    name: "a known (a state, input or parameter; before initialization ends, a parameter, an \
+           input, or a state or output with initial=\"exact\")",
+};
+/// The unknowns of fmi2GetDirectionalDerivative.
+pub const UNKNOWN: Role = Role {
+    accepts: |v, _| v.is_unknown(),
+    name: "an unknown (a state derivative, an output or a state)",
+};
+/// What fmi2SetRealInputDerivatives sets.
+pub const INPUT: Role = Role {
+    accepts: |v, _| v.causality == Causality::Input,
+    name: "an input",
+};
+/// What fmi2GetRealOutputDerivatives gets: the calculated outputs and the states exposed as
+/// outputs (calculated states are local).
+pub const OUTPUT: Role = Role {
+    accepts: |v, _| v.is_output() && !v.is_runtime(),
+    name: "an output",
+};
+
+/// The runtime's parameter at `place`, when it is one.
+pub fn runtime_real(place: Place) -> Option<&'static RuntimeReal> {
+    match place {
+        Place::RuntimeReal(i) => RUNTIME_REALS.get(i),
+        _ => None,
+    }
+}
+
+/// The runtime's Enumeration parameter at `place`, when it is one.
+pub fn runtime_enumeration(place: Place) -> Option<&'static RuntimeEnumeration> {
+    match place {
+        Place::RuntimeEnumeration(i) => RUNTIME_ENUMERATIONS.get(i),
+        _ => None,
+    }
+}
+
+impl ModelDeclaration {
+    /// Declaration mistakes that would give hosts a broken interface: duplicate value
+    /// references or names, start values that break their own rule, value references or
+    /// names the runtime's parameters take. Checked by every model's unit tests and by the
+    /// packager.
+    pub fn check(&self) -> Result<(), String> {
+        for v in Variable::all(self).filter(|v| !v.is_runtime()) {
+            if v.value_reference >= FIRST_RESERVED_VALUE_REFERENCE {
+                return Err(format!(
+                    "value reference {} of {} is reserved for the runtime's solver parameters \
+                     (a model's value references must be below {FIRST_RESERVED_VALUE_REFERENCE})",
+                    v.value_reference, v.name
+                ));
+            }
+            if Variable::all(self).any(|r| r.is_runtime() && r.name == v.name) {
+                return Err(format!(
+                    "variable name {} is reserved for the runtime's solver parameters",
+                    v.name
+                ));
+            }
+        }
+        let mut refs: Vec<(u32, Slot)> = self.slots().collect();
+        refs.sort_by_key(|(vr, _)| *vr);
+        for pair in refs.windows(2) {
+            if pair[0].0 == pair[1].0 {
+                return Err(format!(
+                    "value reference {} is used by both {} and {}",
+                    pair[0].0,
+                    self.name_of(pair[0].1),
+                    self.name_of(pair[1].1)
+                ));
+            }
+        }
+        let mut names: Vec<String> = self.slots().map(|(_, s)| self.name_of(s)).collect();
+        names.sort();
+        for pair in names.windows(2) {
+            if pair[0] == pair[1] {
+                return Err(format!("variable name {} is declared twice", pair[0]));
+            }
+        }
+        for v in self.parameters.iter().chain(self.inputs) {
+            v.rule
+                .check(v.start)
+                .map_err(|rule| format!("start value {} of {} {}", v.start, v.name, rule))?;
+        }
+        let tolerance = self.default_experiment.tolerance;
+        if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0) {
+            return Err(format!(
+                "DefaultExperiment tolerance {tolerance} must be in (0, 1): it is the integrator's \
+                 relative tolerance when the host defines none"
+            ));
+        }
+        for s in self.states {
+            if !(s.start_value().is_finite() && s.nominal.is_finite() && s.nominal > 0.0) {
+                return Err(format!(
+                    "state {} needs a finite start and a finite, positive nominal",
+                    s.name
+                ));
+            }
+        }
+        for o in self.outputs {
+            if o.initial.start().is_some_and(|start| !start.is_finite()) {
+                return Err(format!("output {} needs a finite start", o.name));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Model;
+    use crate::solver::settings::{FIXED_STEP_VALUE_REFERENCE, SOLVER_VALUE_REFERENCE};
+    use crate::test_model::Toy;
+    use InstanceState::*;
+
+    fn variables() -> Vec<Variable<'static>> {
+        Variable::all(&Toy::DECLARATION).collect()
+    }
+
+    fn named(name: &str) -> Variable<'static> {
+        variables()
+            .into_iter()
+            .find(|v| v.name.to_string() == name)
+            .unwrap()
+    }
+
+    #[test]
+    fn every_variable_has_its_index_and_the_runtime_parameters_come_last() {
+        let all = variables();
+        for (i, v) in all.iter().enumerate() {
+            assert_eq!(v.index, i + 1, "{}", v.name);
+        }
+        let last: Vec<(String, u32)> = all[all.len() - 2..]
+            .iter()
+            .map(|v| (v.name.to_string(), v.value_reference))
+            .collect();
+        assert_eq!(
+            last,
+            [
+                ("solver".to_string(), SOLVER_VALUE_REFERENCE),
+                ("fixed_step".to_string(), FIXED_STEP_VALUE_REFERENCE)
+            ]
+        );
+    }
+
+    #[test]
+    fn runtime_parameters_are_parameters_like_the_models_own() {
+        let (a, fixed_step, solver) = (named("a"), named("fixed_step"), named("solver"));
+        for v in [a, fixed_step, solver] {
+            assert_eq!(v.causality, Causality::Parameter);
+            assert_eq!(v.variability, Variability::Fixed);
+            assert_eq!(v.initial, Some(InitialKind::Exact));
+            assert!(v
+                .settable(InitializationMode, Interface::CoSimulation)
+                .is_ok());
+            let why = v
+                .settable(StepComplete, Interface::CoSimulation)
+                .unwrap_err();
+            assert!(why.contains("fixed parameter"), "{why}");
+            assert!(why.contains("stepComplete"), "{why}");
+        }
+        assert!(a.is_known(Phase::Running));
+        assert!(!fixed_step.is_known(Phase::Running) && !fixed_step.is_unknown());
+        assert!(fixed_step.check_real(0.0).is_err());
+        assert!(solver.check_enumeration(3).is_ok() && solver.check_enumeration(4).is_err());
+    }
+
+    #[test]
+    fn inputs_are_settable_while_running_and_calculated_variables_never() {
+        let u = named("u");
+        assert_eq!(u.initial, None);
+        for state in [StepComplete, EventMode, ContinuousTimeMode] {
+            assert!(u.settable(state, Interface::CoSimulation).is_ok());
+        }
+        assert!(u.settable(Terminated, Interface::CoSimulation).is_err());
+        let y1 = named("y1");
+        let why = y1
+            .settable(InitializationMode, Interface::CoSimulation)
+            .unwrap_err();
+        assert!(why.contains("calculated by the FMU"), "{why}");
+        let der = named("der(x0)");
+        assert_eq!(der.description.to_string(), "Time derivative of x0");
+        assert!(!der.is_known(Phase::Initialization) && der.is_unknown());
+    }
+
+    #[test]
+    fn exact_states_are_known_at_initialization_and_exact_outputs_only_then() {
+        let x = named("x0");
+        assert_eq!(x.causality, Causality::Output);
+        assert!(x.is_known(Phase::Initialization) && x.is_known(Phase::Running));
+        let why = x
+            .settable(ContinuousTimeMode, Interface::ModelExchange)
+            .unwrap_err();
+        assert!(why.contains("fmi2SetContinuousStates"), "{why}");
+        let (x1, y0) = (named("x1"), named("y0"));
+        assert_eq!(x1.causality, Causality::Local);
+        assert!(!x1.is_known(Phase::Initialization) && x1.is_known(Phase::Running));
+        assert!(y0.is_known(Phase::Initialization) && !y0.is_known(Phase::Running));
+        assert!(y0
+            .settable(InitializationMode, Interface::CoSimulation)
+            .is_ok());
+        assert!(is_known(Slot::Output(0), true, Phase::Initialization));
+        assert!(!is_known(Slot::Output(0), true, Phase::Running));
+        assert!(!is_known(Slot::State(0), false, Phase::Initialization));
+    }
+}
