@@ -21,7 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-DRIVER = Path(__file__).resolve().parent.parent / "tests" / "system_hosts.py"
+DRIVER = Path(__file__).resolve().parent.parent / "tests" / "support" / "system_hosts.py"
 
 # Per system: panels of (title, unit, [(variable, label, setpoint or None)]).
 PANELS = {

@@ -9,11 +9,16 @@ same way as ``fmu_path("DoubleInvertedPendulum")``.
 from __future__ import annotations
 
 import os
+import sys
 import zipfile
 from pathlib import Path
 from typing import Callable
 
 import pytest
+
+# The test files are grouped by purpose (conformance/, physics/, robustness/, systems/); the
+# modules they share (hosts, reference solutions, the ctypes binding) live in support/.
+sys.path.insert(0, str(Path(__file__).resolve().parent / "support"))
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_FMU_DIR = REPO_ROOT / "target" / "fmu"
@@ -86,4 +91,4 @@ def packaged_models() -> list[str]:
 pytest_plugins = ["robustness_figures"]
 
 # Rust crates and C sources that live beside the Python tests: nothing for pytest to collect.
-collect_ignore = ["fmu-host", "models", "fuzz", "c_host"]
+collect_ignore = ["fmu-host", "models", "fuzz", "robustness/c_host", "support"]

@@ -3,7 +3,7 @@
 //!
 //! 1. per model and tolerance, right-hand-side evaluations, wall time and achieved error for
 //!    10 s simulated, through the packaged FMU in fmpy, next to scipy's DOP853 and RK45 on
-//!    the same equations (`tests/bench_solvers.py`);
+//!    the same equations (`tests/support/bench_solvers.py`);
 //! 2. nanoseconds per `fmi2DoStep` at h = 1 ms for each solver, through each model's C
 //!    entry points linked from its rlib into the bench binary `benches/do_step.rs` (so that
 //!    Python's call overhead is not measured).
@@ -20,13 +20,13 @@ pub fn run() -> Result<(), String> {
     let all: Vec<&'static crate::models::Entry> = MODELS.iter().collect();
     package(&all, &fmu_dir)?;
     let python = python_environment(&root)?;
-    println!("\nAccuracy per cost, 10 s simulated (`tests/bench_solvers.py`):\n");
+    println!("\nAccuracy per cost, 10 s simulated (`tests/support/bench_solvers.py`):\n");
     run_command(
         Command::new(&python)
-            .current_dir(root.join("tests"))
+            .current_dir(root.join("tests/support"))
             .env("FMU_DIR", &fmu_dir)
             .arg("bench_solvers.py"),
-        "python tests/bench_solvers.py",
+        "python tests/support/bench_solvers.py",
     )?;
     let mut rows = Vec::new();
     for model in MODELS {

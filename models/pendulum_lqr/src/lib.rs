@@ -7,7 +7,7 @@
 //! communication step and holds `tau` over the step.
 //!
 //! The default gains are an LQR design on the seed's linearisation at the upright
-//! equilibrium, computed by `tests/pendulum_lqr_design.py` (weights and method documented
+//! equilibrium, computed by `tests/support/pendulum_lqr_design.py` (weights and method documented
 //! there and in the FMU's documentation); a test keeps these defaults equal to what the
 //! script computes.
 
@@ -23,7 +23,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
     name: "PendulumLqr",
     description: "LQR state feedback tau = -K (x - x_ref) with saturation for the double inverted pendulum on a cart",
     parameters: &[
-        // tests/pendulum_lqr_design.py: Q = diag(1000, 100, 100, 10, 0, 0), R = 0.1.
+        // tests/support/pendulum_lqr_design.py: Q = diag(1000, 100, 100, 10, 0, 0), R = 0.1.
         Real::finite("k_q1", 0, NEWTON_PER_METRE, 100.00000000011596, "Gain on the cart position error"),
         Real::finite("k_q2", 1, NEWTON_PER_RADIAN, 2316.8727235721963, "Gain on the angle of the first rod"),
         Real::finite("k_q3", 2, NEWTON_PER_RADIAN, -1751.660686600385, "Gain on the angle of the second rod"),
@@ -56,7 +56,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
                            M(q) q'' = f with the plant's default parameters (m1 = 1 kg, m2 = m3 = 0.2 kg, l2 = 0.6 m, \
                            l3 = 0.4 m, g = 9.81 m/s2): M0 q'' = diag(0, m2 g l2, m3 g l3) q + (1, 0, 0) tau, \
                            weights Q = diag(1000, 100, 100, 10, 0, 0) (SI units of x squared) and R = 0.1 N^-2, \
-                           K = R^-1 B^T P with P from scipy.linalg.solve_continuous_are (tests/pendulum_lqr_design.py). \
+                           K = R^-1 B^T P with P from scipy.linalg.solve_continuous_are (tests/support/pendulum_lqr_design.py). \
                            Closed-loop poles -10.36 +- 6.16i, -4.35 +- 0.47i, -3.56 +- 1.32i 1/s. From q2 = q3 = 0.1 rad at q1_ref = 0 \
                            the peak force is about 57 N, inside tau_max = 100 N. The rods must differ in length: with \
                            equal lengths the linearisation is not controllable.",

@@ -69,7 +69,7 @@ def scipy_figures(case, method: str, tolerance: float, nominal, expected):
 
 
 def main() -> int:
-    fmu_dir = Path(os.environ.get("FMU_DIR", Path(__file__).resolve().parent.parent / "target" / "fmu"))
+    fmu_dir = Path(os.environ.get("FMU_DIR", Path(__file__).resolve().parents[2] / "target" / "fmu"))
     print("| model | tolerance | solver | RHS evaluations | wall time [ms] | max error / nominal |")
     print("|---|---|---|---:|---:|---:|")
     with tempfile.TemporaryDirectory() as scratch:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import collections
 from pathlib import Path
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
+REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
 class Figures:

@@ -8,7 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "lqr_cart_pendulum.py"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "lqr_cart_pendulum.py"
 
 
 def test_lqr_from_the_fmus_jacobians_keeps_both_rods_upright_in_closed_loop(fmu_path):

@@ -49,7 +49,7 @@ import pendulum_lqr_design
 import reference_quadrotor
 import system_hosts
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
+REPO_ROOT = Path(__file__).resolve().parents[2]
 
 ROTATION = [f"R{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
 
@@ -117,7 +117,7 @@ def run(system: str, host: str) -> Run:
     if key not in _RUNS:
         spec = SYSTEMS[system]
         variables = [f"{spec['plant']}.{n}" for n in spec["states"] + spec["inputs"]]
-        driver = Path(__file__).with_name("system_hosts.py")
+        driver = Path(__file__).resolve().parents[1] / "support" / "system_hosts.py"
         done = subprocess.run(
             [sys.executable, str(driver), host, str(system_path(system, host)), json.dumps(variables)],
             capture_output=True,

@@ -1,6 +1,6 @@
 """LQR design of the PendulumLqr controller: the gains its declaration carries as defaults.
 
-Run ``python tests/pendulum_lqr_design.py`` to print them; the test
+Run ``python tests/support/pendulum_lqr_design.py`` to print them; the test
 ``test_pendulum_lqr_defaults_equal_the_lqr_design`` in ``test_systems.py``
 fails when the controller's declared defaults drift from what this computes.
 
