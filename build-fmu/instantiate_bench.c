@@ -4,9 +4,11 @@
  *
  *   instantiate_bench LIB GUID PAIRS
  *       loads LIB with dlopen, as a simulator does; measures the resident set size just
- *       before and just after the first fmi2Instantiate (Co-Simulation), frees that instance,
- *       then times PAIRS of fmi2Instantiate + fmi2FreeInstance in 7 batches and prints
- *       "INSTANTIATE ns_per_pair_median first_instance_rss_kib".
+ *       before and just after the first fmi2Instantiate (Co-Simulation), in all and its
+ *       anonymous part (heap; the rest is file pages: the library's code, which the kernel
+ *       maps in blocks around each page first executed), frees that instance, then times
+ *       PAIRS of fmi2Instantiate + fmi2FreeInstance in 7 batches and prints
+ *       "INSTANTIATE ns_per_pair_median first_instance_rss_kib first_instance_anonymous_kib".
  *
  * The FMI types come from the standard's headers (fmpy ships them; -I that folder).
  */
@@ -15,7 +17,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "fmi2FunctionTypes.h"
 
@@ -36,12 +37,25 @@ static void die(const char *what) {
     exit(2);
 }
 
-static long rss_kib(void) {
-    long pages_total = 0, pages_resident = 0;
-    FILE *f = fopen("/proc/self/statm", "r");
-    if (!f || fscanf(f, "%ld %ld", &pages_total, &pages_resident) != 2) die("/proc/self/statm");
+struct memory {
+    long rss_kib;
+    long anonymous_kib;
+};
+
+/* The process's resident set size and its anonymous part (/proc/self/smaps_rollup). */
+static struct memory memory(void) {
+    struct memory m = {-1, -1};
+    char line[256];
+    FILE *f = fopen("/proc/self/smaps_rollup", "r");
+    if (!f) die("/proc/self/smaps_rollup");
+    while (fgets(line, sizeof line, f)) {
+        long kib;
+        if (sscanf(line, "Rss: %ld kB", &kib) == 1) m.rss_kib = kib;
+        if (sscanf(line, "Anonymous: %ld kB", &kib) == 1) m.anonymous_kib = kib;
+    }
     fclose(f);
-    return pages_resident * (sysconf(_SC_PAGESIZE) / 1024);
+    if (m.rss_kib < 0 || m.anonymous_kib < 0) die("/proc/self/smaps_rollup: no Rss or Anonymous");
+    return m;
 }
 
 static double now_ns(void) {
@@ -66,9 +80,9 @@ int main(int argc, char **argv) {
     fmi2FreeInstanceTYPE *free_instance = (fmi2FreeInstanceTYPE *)dlsym(library, "fmi2FreeInstance");
     if (!instantiate || !free_instance) die("fmi2Instantiate or fmi2FreeInstance missing");
 
-    long before = rss_kib();
+    struct memory before = memory();
     fmi2Component first = instantiate("bench", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
-    long after = rss_kib();
+    struct memory after = memory();
     if (!first) die("fmi2Instantiate returned NULL");
     free_instance(first);
 
@@ -83,6 +97,7 @@ int main(int argc, char **argv) {
         per_pair[b] = (now_ns() - start) / (double)pairs;
     }
     qsort(per_pair, BATCHES, sizeof per_pair[0], by_value);
-    printf("INSTANTIATE %.0f %ld\n", per_pair[BATCHES / 2], after - before);
+    printf("INSTANTIATE %.0f %ld %ld\n", per_pair[BATCHES / 2], after.rss_kib - before.rss_kib,
+           after.anonymous_kib - before.anonymous_kib);
     return 0;
 }

@@ -6,7 +6,9 @@
 //!    the same equations (`tests/support/bench_solvers.py`);
 //! 2. nanoseconds per `fmi2DoStep` at h = 1 ms for each solver, through each model's C
 //!    entry points linked from its rlib into the bench binary `benches/do_step.rs` (so that
-//!    Python's call overhead is not measured).
+//!    Python's call overhead is not measured);
+//! 3. what an instance costs a native host: `.so` size, fmi2Instantiate + fmi2FreeInstance
+//!    and the first instance's resident memory (`bench_instantiate.rs`).
 
 use std::process::Command;
 
@@ -63,5 +65,5 @@ pub fn run() -> Result<(), String> {
     for row in rows {
         println!("| {row} |");
     }
-    Ok(())
+    crate::bench_instantiate::run(&python)
 }

@@ -10,11 +10,13 @@
 //! - `test`: every test of the project: the crates' unit tests, then the packaged FMUs and
 //!   systems through third-party hosts in a Python virtual environment it creates itself,
 //!   then a bounded fuzzing run.
-//! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, and the
-//!   time of one `fmi2DoStep`; prints tables, asserts nothing.
+//! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, the time
+//!   of one `fmi2DoStep`, and what an instance costs a native host (`.so` size,
+//!   fmi2Instantiate + fmi2FreeInstance, first-instance RSS); prints tables, asserts nothing.
 //! - `plot [SYSTEM ...]`: runs each closed loop in libcosim and writes `docs/img/<System>.png`.
 
 mod bench;
+mod bench_instantiate;
 mod docs;
 mod elf;
 mod fuzz;
@@ -35,7 +37,7 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
   update-model-descriptions                 rewrite modelDescription/*.xml from the declarations\n\
   fuzz [--seconds N] [TARGET...]            run the fuzz targets of fuzz/ for N s each (default 10)\n\
   test                                      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos)\n\
-  bench                                     solver accuracy per cost against scipy, and ns per fmi2DoStep\n\
+  bench                                     solver accuracy per cost against scipy, ns per fmi2DoStep, instantiate/free and .so size\n\
   plot [SYSTEM ...]                         run the closed loops in libcosim, write docs/img/<System>.png";
 
 struct PackageArgs {

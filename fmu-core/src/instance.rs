@@ -20,7 +20,7 @@ use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::solver::{Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
 use crate::states::{InstanceState, Interface};
-use crate::variables::{runtime_enumeration, runtime_real, Phase, Place, Variable};
+use crate::variables::{places, runtime_enumeration, runtime_real, Phase, Place, Variable};
 
 /// A failed call: the status to return and the one line that says why.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,10 +141,8 @@ pub struct Instance<M: Model> {
 impl<M: Model> Instance<M> {
     pub fn new(logger: Logger, resource_location: Option<PathBuf>) -> Instance<M> {
         let decl = &M::DECLARATION;
-        let mut slots: Vec<(u32, Place)> = Variable::all(decl)
-            .map(|v| (v.value_reference, v.place))
-            .collect();
-        slots.sort_by_key(|(vr, _)| *vr);
+        let mut slots: Vec<(u32, Place)> = places(decl).collect();
+        slots.sort_unstable_by_key(|(vr, _)| *vr);
         let nominals: Vec<f64> = decl.states.iter().map(|s| s.nominal).collect();
         Instance {
             logger,

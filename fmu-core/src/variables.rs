@@ -172,6 +172,19 @@ pub fn is_known(slot: Slot, exact: bool, phase: Phase) -> bool {
     }
 }
 
+/// The value reference and place of every variable of the FMU of `decl`, in ModelVariables
+/// order (what an instance looks value references up in, without building each [`Variable`]).
+pub fn places(decl: &ModelDeclaration) -> impl Iterator<Item = (u32, Place)> + '_ {
+    let enumerations = RUNTIME_ENUMERATIONS.iter().enumerate();
+    let reals = RUNTIME_REALS.iter().enumerate();
+    decl.slots()
+        .map(|(vr, slot)| (vr, Place::Model(slot)))
+        .chain(
+            enumerations.map(|(i, e)| (e.declared.value_reference, Place::RuntimeEnumeration(i))),
+        )
+        .chain(reals.map(|(i, r)| (r.declared.value_reference, Place::RuntimeReal(i))))
+}
+
 /// One variable of an FMU and everything FMI says about it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variable<'a> {
@@ -353,11 +366,7 @@ impl<'a> Variable<'a> {
 
     /// Every variable of the FMU of `decl`, in ModelVariables order.
     pub fn all(decl: &'a ModelDeclaration) -> impl Iterator<Item = Variable<'a>> + 'a {
-        decl.slots()
-            .map(|(_, slot)| Place::Model(slot))
-            .chain((0..RUNTIME_ENUMERATIONS.len()).map(Place::RuntimeEnumeration))
-            .chain((0..RUNTIME_REALS.len()).map(Place::RuntimeReal))
-            .map(move |place| Variable::of(decl, place))
+        places(decl).map(move |(_, place)| Variable::of(decl, place))
     }
 
     /// The model's slot, for a variable of the equations.
@@ -611,8 +620,9 @@ mod tests {
     #[test]
     fn every_variable_has_its_index_and_the_runtime_parameters_come_last() {
         let all = variables();
-        for (i, v) in all.iter().enumerate() {
+        for (i, (v, (vr, place))) in all.iter().zip(places(&Toy::DECLARATION)).enumerate() {
             assert_eq!(v.index, i + 1, "{}", v.name);
+            assert_eq!((v.value_reference, v.place), (vr, place));
         }
         let last: Vec<(String, u32)> = all[all.len() - 2..]
             .iter()

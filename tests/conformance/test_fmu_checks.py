@@ -1,6 +1,7 @@
 """What every packaged FMU of the project must pass, whatever its physics: fmpy validate,
 fmutool -check, the archive's layout, the 44 exported functions, the checked-in
-modelDescription.xml, its documentation, and 10 s (or 5 s) in libcosim without an
+modelDescription.xml, no XML writer or structure analysis in the library, its
+documentation, and 10 s (or 5 s) in libcosim without an
 error-level log line, ending where an independent reference says.
 """
 
@@ -84,6 +85,31 @@ def test_linux64_library_exports_all_44_fmi2_functions(unpacked_fmu, model):
     if symbols is not None:
         undefined = [name for name in hosts.FMI2_FUNCTIONS if name not in symbols]
         assert undefined == [], f"{len(undefined)} of 44 not defined in the dynamic symbol table: {undefined}"
+
+
+# What only the packager needs (the fmu-describe crate): the modelDescription.xml writer,
+# quick-xml and the ModelStructure analysis. They would show in a library's bytes as symbol
+# names (the symbol table survives `strip = "debuginfo"`) or as the XML's element names.
+PACKAGER_ONLY = [
+    b"quick_xml",
+    b"fmu_describe",
+    b"fmu_core..structure",
+    b"8fmu_core9structure",
+    b"8fmu_core3xml",
+    b"fmiModelDescription",
+    b"ModelStructure",
+    b"InitialUnknowns",
+    b"dependenciesKind",
+]
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_library_holds_no_xml_writer_quick_xml_or_structure_analysis(unpacked_fmu, model):
+    library = (unpacked_fmu(model) / _so_path(model)).read_bytes()
+    # The runtime's own symbol names are there to be searched (else the check below is void).
+    assert b"fmu_core" in library and b"fmi2Instantiate" in library
+    found = [name.decode() for name in PACKAGER_ONLY if name in library]
+    assert found == [], f"{_so_path(model)} holds what only the packager needs: {found}"
 
 
 @pytest.mark.parametrize("model", MODELS)
