@@ -452,6 +452,16 @@ impl<'a> Variable<'a> {
             .is_some_and(|slot| is_known(slot, self.is_exact(), phase))
     }
 
+    /// A known the ModelStructure lists dependencies on: while the FMU runs (`Outputs`,
+    /// `Derivatives`) the inputs and states, the variables that change in time; at
+    /// initialization (`InitialUnknowns`) every known of [`Variable::is_known`].
+    pub fn is_structure_known(&self, phase: Phase) -> bool {
+        match phase {
+            Phase::Running => matches!(self.slot(), Some(Slot::Input(_) | Slot::State(_))),
+            Phase::Initialization => self.is_known(phase),
+        }
+    }
+
     /// An unknown of directional derivatives: a state derivative, an output or a state.
     pub fn is_unknown(&self) -> bool {
         matches!(

@@ -16,6 +16,7 @@
 use fmu_core::declaration::Slot;
 use fmu_core::derivatives::Duals;
 use fmu_core::split_mix::SplitMix;
+use fmu_core::variables::{Phase, Variable};
 use fmu_core::Model;
 
 /// How a known enters an unknown (`dependenciesKind`).
@@ -112,26 +113,15 @@ fn record(partials: &mut Table, duals: &Duals, unknown: fn(usize) -> Slot, k: us
 pub fn dependencies<M: Model>() -> Dependencies {
     let d = &M::DECLARATION;
     let (nx, ny) = (d.states.len(), d.outputs.len());
-    // Knowns in ModelVariables order. While the FMU runs: inputs and states. At
-    // initialization: parameters, inputs and the variables with initial="exact".
-    let running: Vec<Slot> = (0..d.inputs.len())
-        .map(Slot::Input)
-        .chain((0..nx).map(Slot::State))
-        .collect();
-    let initial: Vec<Slot> = (0..d.parameters.len())
-        .map(Slot::Parameter)
-        .chain((0..d.inputs.len()).map(Slot::Input))
-        .chain(
-            (0..nx)
-                .filter(|&i| d.states[i].initial.is_exact())
-                .map(Slot::State),
-        )
-        .chain(
-            (0..ny)
-                .filter(|&i| d.outputs[i].initial.is_exact())
-                .map(Slot::Output),
-        )
-        .collect();
+    // Knowns in ModelVariables order, as fmu_core::variables defines them for each phase.
+    let knowns = |phase: Phase| -> Vec<Slot> {
+        Variable::all(d)
+            .filter(|v| v.is_structure_known(phase))
+            .filter_map(|v| v.slot())
+            .collect()
+    };
+    let running = knowns(Phase::Running);
+    let initial = knowns(Phase::Initialization);
     let mut dx_running = table(nx, running.len());
     let mut y_running = table(ny, running.len());
     let mut dx_init = table(nx, initial.len());
