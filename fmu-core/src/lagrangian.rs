@@ -18,7 +18,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::model::{Differentiable, Scalar, Variables, View};
-use crate::structure::SplitMix;
+use crate::split_mix::SplitMix;
 
 /// A mechanical system with `N` generalized coordinates q: its states are x = (q, q'), the
 /// first `N` states the coordinates and the next `N` their velocities, in the order of the
