@@ -338,7 +338,7 @@ mod tests {
         let kinetic = 0.5 * m * (x[2] * x[2] + x[0] * x[0] * x[3] * x[3]);
         assert!((e.kinetic - kinetic).abs() < 1e-15);
         assert!((e.potential - 0.5 * k * 0.49).abs() < 1e-15);
-        assert_eq!(e.total, e.kinetic + e.potential);
+        assert!((e.total - (kinetic + 0.5 * k * 0.49)).abs() < 1e-15);
         let power = power::<Polar, f64, 2, 2>(&P, &[0.25, -0.5], &x);
         assert!((power - (-0.4 * 0.25 + 2.0 * -0.5)).abs() < 1e-15);
     }

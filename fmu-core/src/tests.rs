@@ -709,11 +709,9 @@ mod xml {
     }
 
     #[test]
-    fn the_guid_is_stable_and_follows_the_interface() {
-        assert_eq!(
-            crate::xml::guid::<Oscillator>(),
-            crate::xml::guid::<Oscillator>()
-        );
+    fn the_guid_follows_the_interface() {
+        // Stability from one build to the next is what the checked-in modelDescription/*.xml
+        // pin: every build's packaged XML is compared with them byte for byte.
         let deps = crate::structure::dependencies::<Oscillator>();
         let mut changed = Oscillator::DECLARATION;
         changed.description = "Spring and mass, renamed";

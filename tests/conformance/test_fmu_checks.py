@@ -81,9 +81,8 @@ def test_linux64_library_exports_all_44_fmi2_functions(unpacked_fmu, model):
 
     # nm: ... and each is defined in this library itself, as a function.
     symbols = hosts.defined_dynamic_symbols(library)
-    if symbols is not None:
-        undefined = [name for name in hosts.FMI2_FUNCTIONS if name not in symbols]
-        assert undefined == [], f"{len(undefined)} of 44 not defined in the dynamic symbol table: {undefined}"
+    undefined = [name for name in hosts.FMI2_FUNCTIONS if name not in symbols]
+    assert undefined == [], f"{len(undefined)} of 44 not defined in the dynamic symbol table: {undefined}"
 
 
 @pytest.mark.parametrize("model", MODELS)
@@ -148,8 +147,19 @@ def _pendulum_final(stop: float) -> dict[str, float]:
     return dict(zip(pendulum_reference.STATE_NAMES, final))
 
 
-def _quadrotor_final(_stop: float) -> dict[str, float]:
-    return {name: 0.0 for name in reference_quadrotor.STATE_NAMES}  # hover at the start values
+QUADROTOR_HOVER = reference_quadrotor.Parameters().hover_thrust
+# Unequal thrusts and a yaw torque: the quadrotor climbs, rolls, pitches and yaws (about 0.2
+# rad in 2 s, far from the Euler angles' singularity at beta = pi/2).
+QUADROTOR_INPUTS = {"F1": QUADROTOR_HOVER + 0.004, "F2": QUADROTOR_HOVER + 0.003, "F3": QUADROTOR_HOVER + 0.001,
+                    "F4": QUADROTOR_HOVER + 0.001, "T1": 4e-4, "T2": 1e-4, "T3": 2e-4, "T4": 0.0}
+
+
+def _quadrotor_final(stop: float) -> dict[str, float]:
+    p = reference_quadrotor.Parameters()
+    x0 = np.zeros(len(reference_quadrotor.STATE_NAMES))  # the start values: hover at the origin
+    solution = solve_ivp(lambda _t, x: reference_quadrotor.rhs(p, x, QUADROTOR_INPUTS), (0.0, stop), x0,
+                         method="DOP853", rtol=1e-12, atol=1e-12)
+    return dict(zip(reference_quadrotor.STATE_NAMES, solution.y[:, -1]))
 
 
 MANIPULATOR_INPUTS = {"tau1": 4.0, "tau2": 1.5}
@@ -167,7 +177,7 @@ def _manipulator_final(stop: float) -> dict[str, float]:
 # model: (stop time in s, inputs set as initial values, expected final states)
 LIBCOSIM_CASES = {
     "DoubleInvertedPendulum": (10.0, {"tau": 0.0}, _pendulum_final),
-    "Quadrotor": (10.0, {}, _quadrotor_final),
+    "Quadrotor": (2.0, QUADROTOR_INPUTS, _quadrotor_final),
     "Manipulator": (5.0, MANIPULATOR_INPUTS, _manipulator_final),
 }
 
@@ -195,6 +205,8 @@ def test_libcosim_steps_without_error_log_lines_to_the_reference_state(fmu_path,
     assert run.result["current_time_ns"] == stop_ns, f"stopped at {run.result['current_time_ns']} ns"
 
     final = run.last_values()
+    moved = max(abs(value) for value in expected.values())
+    assert moved > 0.05, f"the reference barely leaves the start ({moved:.2e}): the case tests no integration"
     error = {n: abs(final[vr[n]] - value) for n, value in expected.items()}
     assert max(error.values()) <= 1e-5, "libcosim's final state differs from the reference: " + ", ".join(
         f"{n} {e:.2e}" for n, e in error.items())

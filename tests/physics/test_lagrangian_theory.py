@@ -11,7 +11,9 @@ E = 1/2 q'^T M q' + U obeys dE/dt = q'^T tau (passivity). So:
 
 The structural half of the theory (M symmetric positive definite, M' - 2C skew-symmetric,
 the manipulator's C equal to the seed's matrix) is pinned by the crates' unit tests.
-Relative errors are taken against ``cosim.energy_scale``.
+Relative errors are taken against ``cosim.energy_scale``. The energies are the reference
+models' own formulas applied to the FMU's states, so a wrong mass matrix or potential in the
+crate cannot agree with itself here.
 """
 
 from __future__ import annotations
@@ -63,6 +65,8 @@ class System:
     input_law: Callable[[float, Mapping[str, float]], Mapping[str, float]]
     # an output that the FMU computes as q'^T tau, when it has one
     power_output: str | None
+    # the independent reference model: kinetic_energy(p, x), potential_energy(p, x), Parameters
+    reference: object
 
     @property
     def states(self) -> tuple[str, ...]:
@@ -80,6 +84,7 @@ SYSTEMS = {
         x0=(0.1, 0.3, -0.2, 0.5, -0.4, 0.3),
         input_law=_pendulum_force,
         power_output=None,
+        reference=pendulum_reference,
     ),
     "Manipulator": System(
         coordinates=manipulator_reference.STATE_NAMES[:2],
@@ -88,6 +93,7 @@ SYSTEMS = {
         x0=(0.3, 0.5, 1.0, 0.0),
         input_law=_manipulator_controller,
         power_output="power",
+        reference=manipulator_reference,
     ),
 }
 
@@ -111,11 +117,27 @@ def _run(fmu_path, tmp_path, model: str, with_inputs: bool) -> cosim.Trajectory:
     )
 
 
+def _reference_energies(model: str, run: cosim.Trajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Kinetic, potential and total energy of the FMU's states, from the reference model's own
+    formulas (not the FMU's outputs, which come from the same M(q) and U(q) as its dynamics);
+    the FMU's energy outputs are checked against them on the way."""
+    system = SYSTEMS[model]
+    reference, p = system.reference, system.reference.Parameters()
+    states = np.column_stack([run[n] for n in system.states])
+    kinetic = np.array([reference.kinetic_energy(p, x) for x in states])
+    potential = np.array([reference.potential_energy(p, x) for x in states])
+    energy = kinetic + potential
+    scale = np.max(np.abs(energy))
+    for name, independent in zip(ENERGIES, (kinetic, potential, energy)):
+        np.testing.assert_allclose(run[name], independent, rtol=0, atol=1e-12 * scale,
+                                   err_msg=f"{model}: the FMU's {name} differs from the reference's formula")
+    return kinetic, potential, energy
+
+
 @pytest.mark.parametrize("model", list(SYSTEMS))
 def test_energy_stays_constant_to_1e_8_over_10_s_with_zero_inputs(fmu_path, tmp_path, model):
     run = _run(fmu_path, tmp_path, model, with_inputs=False)
-    kinetic, potential, energy = (run[n] for n in ENERGIES)
-    np.testing.assert_allclose(energy, kinetic + potential, rtol=0, atol=1e-12 * np.max(np.abs(energy)))
+    kinetic, potential, energy = _reference_energies(model, run)
     assert np.max(kinetic) - np.min(kinetic) > 0.5, "the run is trivial: no energy changed form"
     scale = cosim.energy_scale(kinetic, potential, energy[0])
     drift = np.abs(energy - energy[0]) / scale
@@ -131,7 +153,7 @@ def test_energy_stays_constant_to_1e_8_over_10_s_with_zero_inputs(fmu_path, tmp_
 def test_energy_change_equals_the_integral_of_the_input_power_to_1e_6(fmu_path, tmp_path, model):
     system = SYSTEMS[model]
     run = _run(fmu_path, tmp_path, model, with_inputs=True)
-    kinetic, potential, energy = (run[n] for n in ENERGIES)
+    kinetic, potential, energy = _reference_energies(model, run)
 
     # tau_k is held on [t_k, t_k+1]: the work it does there is tau_k . (q(t_k+1) - q(t_k)).
     work_per_step = sum(

@@ -24,15 +24,21 @@ from robustness_figures import FIGURES
 
 MODELS = packaged_models()
 
-# The parameters of each model that are masses, lengths or principal moments of inertia.
+# The parameters of each model that physics (or the actuator) requires to be > 0: masses,
+# lengths, principal moments of inertia, gravity, a saturation limit, rotor constants, and the
+# gains of a PD law (a negative or zero gain destabilises the joint it acts on).
 POSITIVE = {
-    "DoubleInvertedPendulum": ["m1", "m2", "m3", "l2", "l3"],
-    "Quadrotor": ["m", "L", "Ixx", "Iyy", "Izz"],
-    "Manipulator": ["m1", "m2", "l1", "Izz1", "Izz2"],
-    # Controllers: the plant's values they are built on; gains have no sign rule of physics.
-    "PendulumLqr": [],
-    "QuadrotorController": ["m", "L"],
-    "ManipulatorPd": ["m1", "m2", "l1"],
+    "DoubleInvertedPendulum": ["m1", "m2", "m3", "l2", "l3", "g"],
+    "Quadrotor": ["m", "L", "g", "Ixx", "Iyy", "Izz"],
+    "Manipulator": ["m1", "m2", "l1", "Izz1", "Izz2", "g"],
+    "PendulumLqr": ["tau_max"],
+    "QuadrotorController": ["m", "g", "L", "rotor_torque_coefficient", "max_rotor_thrust"],
+    "ManipulatorPd": ["m1", "m2", "l1", "g", "kp_q1", "kd_q1", "kp_q2", "kd_q2"],
+}
+# Parameters that may be 0 but never negative: the Mellinger-Kumar gains (0 switches a term
+# off; a negative gain pushes away from the setpoint).
+NON_NEGATIVE = {
+    "QuadrotorController": ["kp_xy", "kd_xy", "kp_z", "kd_z", "kR_xy", "kw_xy", "kR_z", "kw_z"],
 }
 # Inertia matrices as (Jxx, Jyy, Jzz, Jxy, Jxz, Jyz) parameter names.
 INERTIA_MATRICES = {"Quadrotor": ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
@@ -62,12 +68,34 @@ def starts(info, names) -> dict[int, float]:
 def test_every_packaged_model_has_its_physical_rules_listed_here():
     missing = [m for m in MODELS if m not in POSITIVE]
     assert not missing, f"list the masses, lengths and inertias of {missing} in POSITIVE"
+    empty = [m for m in MODELS if not POSITIVE[m] + NON_NEGATIVE.get(m, [])]
+    assert not empty, f"{empty}: a model without a single sign rule tests nothing here"
+
+
+@pytest.mark.parametrize("model", [m for m in MODELS if m in NON_NEGATIVE])
+def test_negative_gains_are_refused_at_set_time_and_zero_is_accepted(model):
+    info = load(model)[0]
+    for name in NON_NEGATIVE[model]:
+        vr = info.by_name(name).value_reference
+        for label, bad in {"negative": -1.0, "smallest negative": -5e-324, **NOT_FINITE}.items():
+            _, instance = fresh(model)
+            assert set_reals(instance, {vr: bad}) == Status.ERROR, f"{name} = {bad}"
+            FIGURES.bad_kinds[f"physical nonsense: {label} gain"] += 1
+            refused_once(instance, name, (">= 0", "non-negative") if label not in NOT_FINITE else ("finite",))
+            assert get_reals(instance, [vr]) == (Status.OK, [float(info.by_name(name).start)])
+            instance.free()
+        _, instance = fresh(model)
+        assert set_reals(instance, {vr: 0.0}) == Status.OK, f"{name} = 0 switches the term off"
+        assert instance.call("fmi2EnterInitializationMode") == Status.OK
+        assert get_reals(instance, [vr]) == (Status.OK, [0.0])
+        assert instance.call("fmi2ExitInitializationMode") == Status.OK, [l.message for l in instance.take_lines()]
+        instance.free()
 
 
 @pytest.mark.parametrize("model", MODELS)
 def test_zero_negative_and_non_finite_masses_lengths_and_inertias_are_refused_at_set_time(model):
     info = load(model)[0]
-    for name in POSITIVE.get(model, []):
+    for name in POSITIVE[model]:
         for label, bad in {**NOT_POSITIVE, **NOT_FINITE}.items():
             _, instance = fresh(model)
             vr = info.by_name(name).value_reference

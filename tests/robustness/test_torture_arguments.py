@@ -165,10 +165,16 @@ def test_instantiate_refuses_wrong_guids_types_and_names_with_one_line_naming_bo
 @pytest.mark.parametrize("model", MODELS)
 def test_instantiate_without_callbacks_or_logger_returns_null_and_the_process_lives(model):
     for kind, arguments in {"NULL functions": dict(functions=None), "NULL logger": dict(logger=False)}.items():
-        library, component, lines = instantiate_raw(model, **arguments)
+        library, component, _lines = instantiate_raw(model, **arguments)
         FIGURES.bad_kinds[f"fmi2Instantiate: {kind}"] += 1
         assert not component, kind
-        assert lines == []
+        # Without a logger nothing can be said; what can fail is the library afterwards: the
+        # next, ordinary instantiation works and logs through its own callbacks.
+        library, component, lines = instantiate_raw(model, guid=b"{not the GUID}")
+        assert not component and len(lines) == 1 and "fmi2Instantiate" in lines[0].message, (kind, lines)
+        library, component, _lines = instantiate_raw(model)
+        assert component, f"after {kind}, an ordinary fmi2Instantiate failed"
+        library.fmi2FreeInstance(component)
 
 
 @pytest.mark.parametrize("model", MODELS)

@@ -109,8 +109,9 @@ mod tests {
     fn force_is_minus_gain_times_error_inside_the_limit() {
         let p = defaults();
         let u = [0.31, 0.002, -0.001, 0.05, -0.01, 0.02, 0.3];
-        let error = [0.01, 0.002, -0.001, 0.05, -0.01, 0.02];
-        let expected: f64 = -p[..6].iter().zip(error).map(|(k, e)| k * e).sum::<f64>();
+        // e = (0.01, 0.002, -0.001, 0.05, -0.01, 0.02): -K e with the gains of
+        // tests/support/pendulum_lqr_design.py, summed outside Rust.
+        let expected: f64 = -0.04123630950274926;
         assert!(
             expected.abs() < p[6],
             "the test point must be inside the limit"

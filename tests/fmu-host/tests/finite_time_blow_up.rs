@@ -342,7 +342,10 @@ fn rhs_evaluations_are_logged_at_termination() {
     let count = log
         .iter()
         .find_map(|l| fmu_host::evaluations_in(&l.message));
-    assert!(count.is_some_and(|n| n > 6), "{log:?}");
+    // Deterministic: dopri5's step sequence on x' = x^2 from x(0) = 1 over 0.3 s (three
+    // steps of 0.1 s) at rtol 1e-8 takes 56 evaluations; a change of the step-size control or
+    // of what is counted shows here.
+    assert_eq!(count, Some(56), "{log:?}");
 }
 
 #[test]
