@@ -87,8 +87,9 @@ def packaged_models() -> list[str]:
     return sorted(path.stem for path in _fmu_dir().glob("*.fmu"))
 
 
-# The robustness suite counts what it tried and prints it at the end of the run.
-pytest_plugins = ["robustness_figures"]
+# The robustness suite counts what it tried and prints it at the end of the run; in a full run
+# both plugins compare the figures they collected with the README (readme_figures.py).
+pytest_plugins = ["robustness_figures", "readme_figures"]
 
 # Rust crates and C sources that live beside the Python tests: nothing for pytest to collect.
 collect_ignore = ["fmu-host", "models", "fuzz", "robustness/c_host", "support"]

@@ -14,7 +14,7 @@ use crate::models::MODELS;
 use crate::package::{package, target_dir, workspace_root};
 use crate::test_runner::{cargo, python_environment, run_command};
 
-pub fn run() -> Result<(), String> {
+pub fn run(update_readme: bool) -> Result<(), String> {
     let root = workspace_root();
     let fmu_dir = target_dir().join("fmu");
     let all: Vec<&'static crate::models::Entry> = MODELS.iter().collect();
@@ -25,7 +25,8 @@ pub fn run() -> Result<(), String> {
         Command::new(&python)
             .current_dir(root.join("tests/support"))
             .env("FMU_DIR", &fmu_dir)
-            .arg("bench_solvers.py"),
+            .arg("bench_solvers.py")
+            .args(update_readme.then_some("--update-readme")),
         "python tests/support/bench_solvers.py",
     )?;
     let mut rows = Vec::new();

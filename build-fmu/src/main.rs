@@ -7,11 +7,14 @@
 //! - `package-systems [--system NAME] [--out DIR]`: the FMUs of each closed loop, then its
 //!   SSP archive and OSP folder (`target/ssp/`).
 //! - `fuzz [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, a bounded run each.
-//! - `test`: every test of the project: the crates' unit tests, then the packaged FMUs and
-//!   systems through third-party hosts in a Python virtual environment it creates itself,
-//!   then a bounded fuzzing run.
-//! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, and the
-//!   time of one `fmi2DoStep`; prints tables, asserts nothing.
+//! - `test [--update-readme] [PYTEST ARGS]`: every test of the project: the crates' unit
+//!   tests, then the packaged FMUs and systems through third-party hosts in a Python virtual
+//!   environment it creates itself, then a bounded fuzzing run. A full run (no pytest
+//!   arguments) fails when the README's generated figures differ from its own;
+//!   `--update-readme` rewrites them instead.
+//! - `bench [--update-readme]`: accuracy per cost of the solvers inside `fmi2DoStep` against
+//!   scipy, and the time of one `fmi2DoStep`; prints tables, asserts nothing; with
+//!   `--update-readme` it writes the accuracy tables into the README.
 //! - `plot [SYSTEM ...]`: runs each closed loop in libcosim and writes `docs/img/<System>.png`.
 
 mod bench;
@@ -34,8 +37,9 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
                                             target/ssp/<System>/OspSystemStructure.xml\n\
   update-model-descriptions                 rewrite modelDescription/*.xml from the declarations\n\
   fuzz [--seconds N] [TARGET...]            run the fuzz targets of fuzz/ for N s each (default 10)\n\
-  test                                      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos)\n\
-  bench                                     solver accuracy per cost against scipy, and ns per fmi2DoStep\n\
+  test [--update-readme] [PYTEST ARGS]      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos);\n\
+                                            a full run compares the README's generated figures, --update-readme rewrites them\n\
+  bench [--update-readme]                   solver accuracy per cost against scipy, and ns per fmi2DoStep\n\
   plot [SYSTEM ...]                         run the closed loops in libcosim, write docs/img/<System>.png";
 
 struct PackageArgs {
@@ -162,8 +166,22 @@ fn run(args: &[String]) -> Result<(), String> {
         }
         Some("update-model-descriptions") => update_model_descriptions(),
         Some("fuzz") => fuzz::run(&args[1..]).map(|_| ()),
-        Some("test") => test_runner::run(&args[1..]),
-        Some("bench") => bench::run(),
+        Some("test") => {
+            let update_readme = args[1..].iter().any(|a| a == "--update-readme");
+            let pytest_args: Vec<String> = args[1..]
+                .iter()
+                .filter(|a| *a != "--update-readme")
+                .cloned()
+                .collect();
+            test_runner::run(&pytest_args, update_readme)
+        }
+        Some("bench") => match &args[1..] {
+            [] => bench::run(false),
+            [flag] if flag == "--update-readme" => bench::run(true),
+            other => Err(format!(
+                "bench: unknown arguments {other:?}; it takes only --update-readme"
+            )),
+        },
         Some("plot") => {
             let selected = args[1..]
                 .iter()

@@ -66,7 +66,19 @@ pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
     Ok(python)
 }
 
-pub fn run(pytest_args: &[String]) -> Result<(), String> {
+/// What a pytest run does with the README's generated figures (`tests/support/readme_figures.py`):
+/// rewrite them, compare them (a full run), or neither (a selection of tests counts less).
+fn readme_figures_mode(pytest_args: &[String], update_readme: bool) -> Option<&'static str> {
+    if update_readme {
+        Some("update")
+    } else if pytest_args.is_empty() {
+        Some("check")
+    } else {
+        None
+    }
+}
+
+pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
     let root = workspace_root();
     run_command(
         cargo().args(["test", "--workspace", "--quiet"]),
@@ -83,16 +95,28 @@ pub fn run(pytest_args: &[String]) -> Result<(), String> {
     let ssp_dir = target_dir().join("ssp");
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
     let python = python_environment(&root)?;
-    run_command(
-        Command::new(&python)
-            .current_dir(&root)
-            .env("FMU_DIR", &fmu_dir)
-            .env("FMU_TEST_DIR", &test_fmu_dir)
-            .env("SSP_DIR", &ssp_dir)
-            .args(["-m", "pytest", "tests", "-q", "-p", "no:cacheprovider"])
-            .args(pytest_args),
-        "pytest tests",
-    )?;
+    let mut pytest = Command::new(&python);
+    pytest
+        .current_dir(&root)
+        .env("FMU_DIR", &fmu_dir)
+        .env("FMU_TEST_DIR", &test_fmu_dir)
+        .env("SSP_DIR", &ssp_dir)
+        .env_remove("README_FIGURES")
+        // -rs: every skip prints its reason.
+        .args([
+            "-m",
+            "pytest",
+            "tests",
+            "-q",
+            "-rs",
+            "-p",
+            "no:cacheprovider",
+        ])
+        .args(pytest_args);
+    if let Some(mode) = readme_figures_mode(pytest_args, update_readme) {
+        pytest.env("README_FIGURES", mode);
+    }
+    run_command(&mut pytest, "pytest tests")?;
     // A bounded fuzzing run of every target; its figures join those pytest wrote.
     let reports = crate::fuzz::run(&[])?;
     let figures = target_dir().join("robustness-figures.md");
@@ -100,6 +124,19 @@ pub fn run(pytest_args: &[String]) -> Result<(), String> {
     text.push_str(&crate::fuzz::figures_line(&reports));
     std::fs::write(&figures, text).map_err(|e| format!("{}: {e}", figures.display()))?;
     println!("robustness figures of this run: {}", figures.display());
+    if update_readme {
+        let fuzzing = target_dir().join("fuzzing-figures.md");
+        std::fs::write(&fuzzing, crate::fuzz::figures_line(&reports))
+            .map_err(|e| format!("{}: {e}", fuzzing.display()))?;
+        run_command(
+            Command::new(&python)
+                .current_dir(&root)
+                .args(["tests/support/readme_figures.py", "write", "fuzzing"])
+                .arg(&fuzzing),
+            "tests/support/readme_figures.py write fuzzing",
+        )?;
+        println!("README.md's generated figures rewritten from this run");
+    }
     Ok(())
 }
 

@@ -14,12 +14,12 @@ packaged FMU's library with dlopen as a simulator does.
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 from pathlib import Path
 
 import pytest
 
+import hosts
 from conftest import packaged_models
 from packaged import load
 from robustness_figures import FIGURES
@@ -39,7 +39,7 @@ def fmi_headers() -> Path:
 
 
 def compile_host(out: Path, *extra: str) -> Path:
-    compiler = os.environ.get("CC", "cc")
+    compiler = os.environ.get("CC") or hosts.require_tool("cc", "gcc")
     command = [compiler, "-O2", "-g", "-std=c11", "-Wall", "-Wextra", "-Werror", "-pthread", *extra,
                f"-I{fmi_headers()}", str(HOST_SOURCE), "-ldl", "-o", str(out)]
     subprocess.run(command, check=True, capture_output=True, text=True)
@@ -93,8 +93,7 @@ def test_10000_cycles_grow_the_resident_set_by_less_than_1_mib(host, model):
 
 
 def valgrind(*command: str) -> list[str]:
-    if shutil.which("valgrind") is None:
-        pytest.fail("valgrind is not installed (Debian: apt-get install valgrind)", pytrace=False)
+    hosts.require_tool("valgrind", "valgrind")
     return ["valgrind", "--tool=memcheck", "--error-exitcode=99", "--leak-check=full",
             "--show-leak-kinds=definite", "--errors-for-leak-kinds=definite", *command]
 

@@ -32,11 +32,20 @@ assert len(FMI2_FUNCTIONS) == 44
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 
-def defined_dynamic_symbols(library: Path) -> set[str] | None:
-    """The functions the library itself defines in its dynamic symbol table (None without nm)."""
-    nm = shutil.which("nm")
-    if nm is None:
-        return None
+def require_tool(name: str, debian_package: str) -> str:
+    """The path of a command-line tool a test needs; without it the test fails (never skips)."""
+    found = shutil.which(name)
+    if found is None:
+        import pytest
+
+        pytest.fail(f"`{name}` is not installed, and this test needs it (Debian: apt-get install {debian_package})",
+                    pytrace=False)
+    return found
+
+
+def defined_dynamic_symbols(library: Path) -> set[str]:
+    """The functions the library itself defines in its dynamic symbol table."""
+    nm = require_tool("nm", "binutils")
     listing = subprocess.run(
         [nm, "-D", "--defined-only", str(library)], capture_output=True, text=True, check=True
     ).stdout

@@ -1,14 +1,16 @@
 """Counts of what the robustness suite tried, printed at the end of a pytest run.
 
 Tests add to :data:`FIGURES`; the summary goes to the terminal and to
-``target/robustness-figures.md``, the text of the README's Robustness section, so that
-the README can be refreshed from a run.
+``target/robustness-figures.md``. The counts are deterministic (seeded): a full run compares
+them with the README's section figures:robustness (see ``readme_figures.py``).
 """
 
 from __future__ import annotations
 
 import collections
 from pathlib import Path
+
+import readme_figures
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
@@ -38,7 +40,8 @@ class Figures:
     def empty(self) -> bool:
         return not (self.counts or self.bad_kinds or self.per_model)
 
-    def markdown(self) -> str:
+    def counts_markdown(self) -> str:
+        """What the suite tried: deterministic (seeded), the README's figures:robustness."""
         c = self.counts
         rows = [
             ("C-API calls tried", f"{c['calls']:,} in {c['sequences']:,} instance lifetimes, "
@@ -51,14 +54,21 @@ class Figures:
             ("crashes", "0 (a crash ends the run: a finished run has none)"),
         ]
         lines = ["| what | figure |", "|---|---|"] + [f"| {k} | {v} |" for k, v in rows] + [""]
-        if self.per_model:
-            lines += ["| FMU | " + " | ".join(self.COLUMNS) + " |", "|---" * (len(self.COLUMNS) + 1) + "|"]
-            for model, values in sorted(self.per_model.items()):
-                lines.append(f"| {model} | " + " | ".join(values.get(col, "-") for col in self.COLUMNS) + " |")
-            lines.append("")
         kinds = ", ".join(f"{kind} ({n:,})" for kind, n in sorted(self.bad_kinds.items()))
         lines += [f"Bad inputs by kind: {kinds}.", ""]
         return "\n".join(lines)
+
+    def measured_markdown(self) -> str:
+        """Memory and threads per FMU (RSS varies from run to run): figures:robustness-measured."""
+        if not self.per_model:
+            return ""
+        lines = ["| FMU | " + " | ".join(self.COLUMNS) + " |", "|---" * (len(self.COLUMNS) + 1) + "|"]
+        for model, values in sorted(self.per_model.items()):
+            lines.append(f"| {model} | " + " | ".join(values.get(col, "-") for col in self.COLUMNS) + " |")
+        return "\n".join(lines) + "\n\n" + readme_figures.measured_label() + "\n"
+
+    def markdown(self) -> str:
+        return self.counts_markdown() + "\n" + self.measured_markdown()
 
 
 FIGURES = Figures()
@@ -73,3 +83,13 @@ def pytest_terminal_summary(terminalreporter):
     target = REPO_ROOT / "target"
     if target.is_dir():
         (target / "robustness-figures.md").write_text(text)
+
+
+def pytest_sessionfinish(session):
+    """In a full run, the README's counts must be this run's (or are rewritten with --update-readme)."""
+    if FIGURES.empty():
+        return
+    failure = readme_figures.check_or_update("robustness", FIGURES.counts_markdown())
+    if readme_figures.mode() == "update" and FIGURES.per_model:
+        readme_figures.write("robustness-measured", FIGURES.measured_markdown())
+    readme_figures.report(session, failure)

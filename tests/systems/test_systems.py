@@ -47,6 +47,7 @@ import closed_loop_reference as loop_reference
 import hosts
 import pendulum_lqr_design
 import reference_quadrotor
+import readme_figures
 import system_hosts
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -237,6 +238,12 @@ def test_osp_structure_uses_the_fixed_step_algorithm_and_the_ssd_connections(sys
 # --------------------------------------------------------------------------
 
 
+def record_criterion(system: str, host: str, result: str) -> None:
+    """The README's figures:closed-loops table: what each host's run reached."""
+    readme_figures.record("closed-loops", "| system | host | result |\n|---|---|---|", (system, host),
+                          f"| `{system}` | {host} | {result} |")
+
+
 @pytest.mark.parametrize("host", NAMED_HOSTS)
 def test_pendulum_rods_upright_within_1e_3_rad_and_cart_at_reference_after_5_s(host):
     r = run("PendulumClosedLoop", host)
@@ -244,8 +251,10 @@ def test_pendulum_rods_upright_within_1e_3_rad_and_cart_at_reference_after_5_s(h
     angle = float(np.max(np.abs(np.column_stack([r["pendulum.q2"], r["pendulum.q3"]])[late])))
     cart = float(np.max(np.abs(r["pendulum.q1"][late] - 0.5)))
     force = float(np.max(np.abs(r["pendulum.tau"])))
-    print(f"{host}: after 5 s |q2|, |q3| <= {angle:.2e} rad (bound 1e-3), |q1 - 0.5| <= {cart:.2e} m (bound 1e-3); "
-          f"peak |tau| {force:.1f} N")
+    result = (f"after 5 s \\|q2\\|, \\|q3\\| <= {angle:.1e} rad (bound 1e-3), \\|q1 - 0.5\\| <= {cart:.1e} m "
+              f"(bound 1e-3); peak \\|tau\\| {force:.1f} N")
+    print(f"{host}: {result}")
+    record_criterion("PendulumClosedLoop", host, result)
     assert abs(r.time[-1] - 10.0) < 1e-9
     assert angle <= 1e-3
     assert cart <= 1e-3
@@ -278,9 +287,11 @@ def test_quadrotor_reaches_1_m_steps_in_x_and_z_within_5_s_below_10_percent_over
         assert settled <= 0.01, f"{axis} is {settled:.4f} m from its setpoint after 5 s"
     yaw_error = float(np.max(np.abs(yaw(r) - 0.5)))
     drift = float(np.max(np.abs(r["quadrotor.y"])))
-    print(f"{host}: overshoot x {figures['x'][0]:.2e} m, z {figures['z'][0]:.2e} m (bound 0.1); after 5 s within "
-          f"{figures['x'][1]:.1e} m, {figures['z'][1]:.1e} m (bound 0.01); |yaw - 0.5| <= {yaw_error:.1e} rad "
-          f"(bound 0.01); |y| <= {drift:.1e} m")
+    result = (f"overshoot x {figures['x'][0]:.1e} m, z {figures['z'][0]:.1e} m (bound 0.1); after 5 s within "
+              f"{figures['x'][1]:.1e} m, {figures['z'][1]:.1e} m (bound 0.01); \\|yaw - 0.5\\| <= {yaw_error:.1e} rad "
+              f"(bound 0.01); \\|y\\| <= {drift:.1e} m")
+    print(f"{host}: {result}")
+    record_criterion("QuadrotorClosedLoop", host, result)
     assert yaw_error <= 0.01
     assert drift <= 0.01
 
@@ -291,7 +302,9 @@ def test_manipulator_reaches_both_joint_setpoints_within_3_s(host):
     late = r.time >= 3.0 - 1e-9
     q1 = float(np.max(np.abs(r["manipulator.q1"][late] - 0.8)))
     q2 = float(np.max(np.abs(r["manipulator.q2"][late] - 0.8)))
-    print(f"{host}: after 3 s |q1 - 0.8| <= {q1:.1e} rad, |q2 - 0.8| <= {q2:.1e} m (bounds 1e-3)")
+    result = f"after 3 s \\|q1 - 0.8\\| <= {q1:.1e} rad, \\|q2 - 0.8\\| <= {q2:.1e} m (bounds 1e-3)"
+    print(f"{host}: {result}")
+    record_criterion("ManipulatorClosedLoop", host, result)
     assert q1 <= 1e-3 and q2 <= 1e-3
     assert abs(r["manipulator.q2"][0] - 0.6) < 0.01, "the slide starts at 0.6 m"
 
