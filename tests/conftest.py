@@ -89,7 +89,7 @@ def packaged_models() -> list[str]:
 
 # The robustness suite counts what it tried and prints it at the end of the run; in a full run
 # both plugins compare the figures they collected with the README (readme_figures.py).
-pytest_plugins = ["robustness_figures", "readme_figures"]
+pytest_plugins = ["readme_figures", "robustness_figures"]
 
 # Rust crates and C sources that live beside the Python tests: nothing for pytest to collect.
 collect_ignore = ["fmu-host", "models", "fuzz", "robustness/c_host", "support"]
