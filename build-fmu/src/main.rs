@@ -13,11 +13,13 @@
 //!   arguments) fails when the README's generated figures differ from its own;
 //!   `--update-readme` rewrites them instead.
 //! - `bench [--update-readme]`: accuracy per cost of the solvers inside `fmi2DoStep` against
-//!   scipy, and the time of one `fmi2DoStep`; prints tables, asserts nothing; with
-//!   `--update-readme` it writes the accuracy tables into the README.
+//!   scipy, the time of one `fmi2DoStep`, and what an instance costs a native host (`.so`
+//!   size, fmi2Instantiate + fmi2FreeInstance, first-instance RSS); prints tables, asserts
+//!   nothing; with `--update-readme` it writes the accuracy tables into the README.
 //! - `plot [SYSTEM ...]`: runs each closed loop in libcosim and writes `docs/img/<System>.png`.
 
 mod bench;
+mod bench_instantiate;
 mod docs;
 mod elf;
 mod fuzz;
@@ -39,7 +41,7 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
   fuzz [--seconds N] [TARGET...]            run the fuzz targets of fuzz/ for N s each (default 10)\n\
   test [--update-readme] [PYTEST ARGS]      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos);\n\
                                             a full run compares the README's generated figures, --update-readme rewrites them\n\
-  bench [--update-readme]                   solver accuracy per cost against scipy, and ns per fmi2DoStep\n\
+  bench [--update-readme]                   solver accuracy per cost against scipy, ns per fmi2DoStep, instantiate/free and .so size\n\
   plot [SYSTEM ...]                         run the closed loops in libcosim, write docs/img/<System>.png";
 
 struct PackageArgs {
