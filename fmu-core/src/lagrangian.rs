@@ -426,7 +426,7 @@ mod tests {
         let kinetic = 0.5 * m * (x.dr * x.dr + x.r * x.r * x.dtheta * x.dtheta);
         assert!((e.kinetic - kinetic).abs() < 1e-15);
         assert!((e.potential - 0.5 * k * 0.49).abs() < 1e-15);
-        assert_eq!(e.total, e.kinetic + e.potential);
+        assert!((e.total - (kinetic + 0.5 * k * 0.49)).abs() < 1e-15);
         let u = Inputs {
             radial: 0.25,
             torque: -0.5,

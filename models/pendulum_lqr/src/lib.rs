@@ -108,12 +108,9 @@ mod tests {
             dq3: 0.02,
             q1_ref: 0.3,
         };
-        let expected = -(p.k_q1 * 0.01
-            + p.k_q2 * 0.002
-            + p.k_q3 * -0.001
-            + p.k_dq1 * 0.05
-            + p.k_dq2 * -0.01
-            + p.k_dq3 * 0.02);
+        // e = (0.01, 0.002, -0.001, 0.05, -0.01, 0.02): -K e with the gains of
+        // tests/support/pendulum_lqr_design.py, summed outside Rust.
+        let expected: f64 = -0.04123630950274926;
         assert!(expected.abs() < p.tau_max, "the test point must be inside the limit");
         assert!((cart_force(&p, &u) - expected).abs() < 1e-12);
     }
