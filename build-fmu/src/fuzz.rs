@@ -109,33 +109,13 @@ fn run_target(binary: &Path, target: &'static str, seconds: u32) -> Result<Repor
     })
 }
 
-pub fn run(args: &[String]) -> Result<Vec<Report>, String> {
-    let mut seconds = DEFAULT_SECONDS;
-    let mut selected: Vec<&'static str> = Vec::new();
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--seconds" => {
-                seconds = it
-                    .next()
-                    .and_then(|s| s.parse().ok())
-                    .ok_or("--seconds needs a whole number")?
-            }
-            name => {
-                selected.push(TARGETS.iter().find(|t| **t == name).ok_or_else(|| {
-                    format!("no fuzz target '{name}'; the targets are {TARGETS:?}")
-                })?)
-            }
-        }
-    }
-    if selected.is_empty() {
-        selected = TARGETS.to_vec();
-    }
+/// Builds the targets, then runs each of `selected` for `seconds` from its kept corpus.
+pub fn run(seconds: u32, selected: &[&'static str]) -> Result<Vec<Report>, String> {
     let triple = host_triple()?;
     build(&triple)?;
     let binaries = target_dir().join("fuzz").join(&triple).join("release");
     let mut reports = Vec::new();
-    for target in selected {
+    for &target in selected {
         let report = run_target(&binaries.join(target), target, seconds)?;
         println!(
             "fuzz {}: {} inputs in {} s, no crash",

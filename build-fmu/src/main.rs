@@ -1,4 +1,6 @@
-//! `cargo xtask`: the project's build automation.
+//! `cargo xtask`: the project's build automation. `cargo xtask help` and `cargo xtask <command>
+//! --help` describe every command; `cli.rs` holds the argument parser, this file only runs
+//! what it parsed.
 //!
 //! - `package-fmus [--model NAME] [--out DIR]`: build every model and write its `.fmu`;
 //!   `--test-models` builds the test-only models of `tests/models/` instead.
@@ -7,14 +9,16 @@
 //! - `package-systems [--system NAME] [--out DIR]`: the FMUs of each closed loop, then its
 //!   SSP archive and OSP folder (`target/ssp/`).
 //! - `fuzz [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, a bounded run each.
-//! - `test`: every test of the project: the crates' unit tests, then the packaged FMUs and
-//!   systems through third-party hosts in a Python virtual environment it creates itself,
-//!   then a bounded fuzzing run.
+//! - `venv`: the Python environment of the tests (`target/venv`), nothing else.
+//! - `test [-- PYTEST_ARGS]`: every test of the project: the crates' unit tests, then the
+//!   packaged FMUs and systems through third-party hosts in a Python virtual environment it
+//!   creates itself, then a bounded fuzzing run.
 //! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, and the
 //!   time of one `fmi2DoStep`; prints tables, asserts nothing.
 //! - `plot [SYSTEM ...]`: runs each closed loop in libcosim and writes `docs/img/<System>.png`.
 
 mod bench;
+mod cli;
 mod docs;
 mod elf;
 mod fuzz;
@@ -24,60 +28,9 @@ mod ssp;
 mod systems;
 mod test_runner;
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo xtask <command>\n\
-  package-fmus [--model NAME] [--out DIR]   build the models and write target/fmu/<Model>.fmu\n\
-  package-fmus --test-models [--out DIR]    the test-only models, into target/fmu-test/\n\
-  package-systems [--system NAME] [--out DIR]  the closed loops' FMUs, then target/ssp/<System>.ssp and\n\
-                                            target/ssp/<System>/OspSystemStructure.xml\n\
-  update-model-descriptions                 rewrite modelDescription/*.xml from the declarations\n\
-  fuzz [--seconds N] [TARGET...]            run the fuzz targets of fuzz/ for N s each (default 10)\n\
-  test                                      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos)\n\
-  bench                                     solver accuracy per cost against scipy, and ns per fmi2DoStep\n\
-  plot [SYSTEM ...]                         run the closed loops in libcosim, write docs/img/<System>.png";
-
-struct PackageArgs {
-    models: Vec<&'static models::Entry>,
-    out: PathBuf,
-}
-
-fn parse_package_args(args: &[String]) -> Result<PackageArgs, String> {
-    let mut selected = Vec::new();
-    let mut out = package::target_dir().join("fmu");
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--model" => {
-                let name = it.next().ok_or("--model needs a model name")?;
-                let entry = models::find(name).ok_or_else(|| {
-                    let known: Vec<&str> = models::MODELS.iter().map(|m| m.name()).collect();
-                    format!(
-                        "no model named '{name}'; the models are {}",
-                        known.join(", ")
-                    )
-                })?;
-                selected.push(entry);
-            }
-            "--out" => out = PathBuf::from(it.next().ok_or("--out needs a directory")?),
-            "--test-models" => {
-                selected.extend(models::TEST_MODELS.iter());
-                if out == package::target_dir().join("fmu") {
-                    out = package::target_dir().join("fmu-test");
-                }
-            }
-            other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
-        }
-    }
-    if selected.is_empty() {
-        selected = models::MODELS.iter().collect();
-    }
-    Ok(PackageArgs {
-        models: selected,
-        out,
-    })
-}
+use cli::Command;
 
 fn update_model_descriptions() -> Result<(), String> {
     let dir = package::workspace_root().join("modelDescription");
@@ -89,36 +42,6 @@ fn update_model_descriptions() -> Result<(), String> {
         println!("wrote {}", path.display());
     }
     Ok(())
-}
-
-fn parse_system_args(args: &[String]) -> Result<(Vec<&'static systems::System>, PathBuf), String> {
-    let mut selected = Vec::new();
-    let mut out = package::target_dir().join("ssp");
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--system" => {
-                let name = it.next().ok_or("--system needs a system name")?;
-                selected.push(find_system(name)?);
-            }
-            "--out" => out = PathBuf::from(it.next().ok_or("--out needs a directory")?),
-            other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
-        }
-    }
-    if selected.is_empty() {
-        selected = systems::SYSTEMS.iter().collect();
-    }
-    Ok((selected, out))
-}
-
-fn find_system(name: &str) -> Result<&'static systems::System, String> {
-    systems::find(name).ok_or_else(|| {
-        let known: Vec<&str> = systems::SYSTEMS.iter().map(|s| s.name).collect();
-        format!(
-            "no system named '{name}'; the systems are {}",
-            known.join(", ")
-        )
-    })
 }
 
 /// Packages the FMUs the systems use into `target/fmu`, then writes the system files.
@@ -150,35 +73,32 @@ pub fn write_systems(
     Ok(())
 }
 
-fn run(args: &[String]) -> Result<(), String> {
-    match args.first().map(String::as_str) {
-        Some("package-fmus") => {
-            let a = parse_package_args(&args[1..])?;
-            package::package(&a.models, &a.out).map(|_| ())
+fn run(command: Command) -> Result<(), String> {
+    match command {
+        Command::PackageFmus(a) => {
+            let (models, out) = a.selection();
+            package::package(&models, &out).map(|_| ())
         }
-        Some("package-systems") => {
-            let (selected, out) = parse_system_args(&args[1..])?;
+        Command::PackageSystems(a) => {
+            let (selected, out) = a.selection();
             package_systems(&selected, &out)
         }
-        Some("update-model-descriptions") => update_model_descriptions(),
-        Some("fuzz") => fuzz::run(&args[1..]).map(|_| ()),
-        Some("test") => test_runner::run(&args[1..]),
-        Some("bench") => bench::run(),
-        Some("plot") => {
-            let selected = args[1..]
-                .iter()
-                .map(|name| find_system(name))
-                .collect::<Result<Vec<_>, _>>()?;
-            test_runner::plot(&selected)
+        Command::UpdateModelDescriptions => update_model_descriptions(),
+        Command::Fuzz(a) => fuzz::run(a.seconds, &a.selection()).map(|_| ()),
+        Command::Venv => {
+            let python = test_runner::python_environment(&package::workspace_root())?;
+            println!("the Python environment is ready: {}", python.display());
+            Ok(())
         }
-        Some(other) => Err(format!("unknown command '{other}'\n{USAGE}")),
-        None => Err(USAGE.to_string()),
+        Command::Test(a) => test_runner::run(&a.pytest_args),
+        Command::Bench => bench::run(),
+        Command::Plot(a) => test_runner::plot(&a.selection()),
     }
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
+    let command = cli::parse();
+    match run(command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("error: {message}");

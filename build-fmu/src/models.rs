@@ -42,8 +42,7 @@ impl Entry {
     }
 }
 
+/// The model of this exact name (case included).
 pub fn find(name: &str) -> Option<&'static Entry> {
-    MODELS
-        .iter()
-        .find(|m| m.name() == name || m.package == name)
+    MODELS.iter().find(|m| m.name() == name)
 }

@@ -82,7 +82,57 @@ pub fn zip_archive(mut files: Vec<(String, Vec<u8>)>) -> Result<Vec<u8>, String>
     Ok(cursor.into_inner())
 }
 
+/// The archive of each model, `<out>/<Model>.fmu`. The earlier archive of every selected model
+/// is removed first and each new one is written under a temporary name and renamed when it
+/// is complete, so after a failure no `.fmu` from an earlier build is left to be simulated by
+/// mistake; the error says which models have none.
 pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, String> {
+    for model in models {
+        remove_file_if_present(&fmu_path(out, model))?;
+        remove_file_if_present(&partial_path(out, model))?;
+    }
+    package_into(models, out).map_err(|error| {
+        let missing: Vec<&str> = models
+            .iter()
+            .filter(|m| !fmu_path(out, m).exists())
+            .map(|m| m.name())
+            .collect();
+        format!(
+            "{error}\nno .fmu of {} is in {} now (an earlier build's was removed, so that it is not simulated by mistake)",
+            missing.join(", "),
+            out.display()
+        )
+    })
+}
+
+fn fmu_path(out: &Path, model: &Entry) -> PathBuf {
+    out.join(format!("{}.fmu", model.name()))
+}
+
+/// Where an archive is written before it is complete.
+fn partial_path(out: &Path, model: &Entry) -> PathBuf {
+    out.join(format!(".{}.fmu.partial", model.name()))
+}
+
+fn remove_file_if_present(path: &Path) -> Result<(), String> {
+    match std::fs::remove_file(path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(format!("cannot remove the earlier {}: {e}", path.display())),
+    }
+}
+
+/// Writes `bytes` under a temporary name beside `path`, then renames it to `path`.
+fn write_whole(path: &Path, partial: &Path, bytes: &[u8]) -> Result<(), String> {
+    std::fs::write(partial, bytes)
+        .and_then(|()| std::fs::rename(partial, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(partial);
+            format!("cannot write {}: {e}", path.display())
+        })
+}
+
+fn package_into(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, String> {
     for model in models {
         model
             .declaration
@@ -99,9 +149,12 @@ pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, St
             .map_err(|e| format!("cannot read {}: {e}", library_path.display()))?;
         let report =
             elf::report(&library).map_err(|e| format!("{}: {e}", library_path.display()))?;
-        let path = out.join(format!("{}.fmu", model.name()));
-        std::fs::write(&path, fmu_bytes(model, &library)?)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let path = fmu_path(out, model);
+        write_whole(
+            &path,
+            &partial_path(out, model),
+            &fmu_bytes(model, &library)?,
+        )?;
         println!(
             "wrote {} ({} KiB binary; needs {}; newest glibc symbol version {})",
             path.display(),

@@ -94,7 +94,7 @@ pub fn run(pytest_args: &[String]) -> Result<(), String> {
         "pytest tests",
     )?;
     // A bounded fuzzing run of every target; its figures join those pytest wrote.
-    let reports = crate::fuzz::run(&[])?;
+    let reports = crate::fuzz::run(crate::fuzz::DEFAULT_SECONDS, crate::fuzz::TARGETS)?;
     let figures = target_dir().join("robustness-figures.md");
     let mut text = std::fs::read_to_string(&figures).unwrap_or_default();
     text.push_str(&crate::fuzz::figures_line(&reports));

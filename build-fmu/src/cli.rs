@@ -1,0 +1,177 @@
+//! The command line of `cargo xtask`, on clap: every command and option is declared here once,
+//! so `--help` works on each of them (exit 0) and an unknown argument, a model, system or fuzz
+//! target that does not exist (with "did you mean" for a near miss; names are exact, case
+//! included) are refused before anything is built. Each command maps onto one function of the
+//! other modules; nothing here builds or runs anything.
+
+use std::path::PathBuf;
+
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::{Args, Parser, Subcommand};
+
+use crate::package::target_dir;
+use crate::{fuzz, models, systems};
+
+#[derive(Parser)]
+#[command(
+    name = "cargo xtask",
+    bin_name = "cargo xtask",
+    about = "Build, package and test the FMUs of this workspace.",
+    long_about = "Build, package and test the FMUs of this workspace. The two set-up commands are \
+                  `cargo xtask package-fmus` and `cargo xtask test`; `cargo xtask <command> --help` \
+                  says more about each command.",
+    disable_version_flag = true,
+    arg_required_else_help = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Build the models and write target/fmu/<Model>.fmu.
+    PackageFmus(PackageFmus),
+    /// The closed loops' FMUs, then target/ssp/<System>.ssp and target/ssp/<System>/OspSystemStructure.xml.
+    PackageSystems(PackageSystems),
+    /// Rewrite the checked-in modelDescription/*.xml from the declarations (after an intended interface change).
+    UpdateModelDescriptions,
+    /// Run the libFuzzer targets of tests/fuzz/ for a bounded time each.
+    Fuzz(Fuzz),
+    /// Create the Python environment of the tests (target/venv, from tests/requirements.txt), so that
+    /// `target/venv/bin/fmpy` and `target/venv/bin/python` work; nothing else.
+    Venv,
+    /// Run every test: the crates' unit tests, then the FMUs and systems through fmpy, fmutool, libcosim,
+    /// Ecos and headless Chromium, then a bounded fuzzing run.
+    Test(Test),
+    /// Solver accuracy per cost against scipy, and nanoseconds per fmi2DoStep (prints tables, asserts nothing).
+    Bench,
+    /// Run the closed loops in libcosim and write docs/img/<System>.png.
+    Plot(Plot),
+}
+
+fn model_names() -> PossibleValuesParser {
+    PossibleValuesParser::new(models::MODELS.iter().map(|m| m.name()))
+}
+
+fn system_names() -> PossibleValuesParser {
+    PossibleValuesParser::new(systems::SYSTEMS.iter().map(|s| s.name))
+}
+
+fn fuzz_targets() -> PossibleValuesParser {
+    PossibleValuesParser::new(fuzz::TARGETS.iter().copied())
+}
+
+#[derive(Args)]
+pub struct PackageFmus {
+    /// Package only this model (repeatable; default: every model).
+    #[arg(long = "model", value_name = "NAME", value_parser = model_names().map(|n: String| models::find(&n)))]
+    models: Vec<Option<&'static models::Entry>>,
+    /// The test-only models of tests/models/ (into target/fmu-test/ unless --out is given).
+    #[arg(long, conflicts_with = "models")]
+    test_models: bool,
+    /// Where to write the .fmu files (default target/fmu).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+impl PackageFmus {
+    pub fn selection(&self) -> (Vec<&'static models::Entry>, PathBuf) {
+        if self.test_models {
+            let out = self
+                .out
+                .clone()
+                .unwrap_or_else(|| target_dir().join("fmu-test"));
+            return (models::TEST_MODELS.iter().collect(), out);
+        }
+        let out = self.out.clone().unwrap_or_else(|| target_dir().join("fmu"));
+        // The parser accepts only the models' names, so every lookup succeeded.
+        let mut selected: Vec<&'static models::Entry> =
+            self.models.iter().flatten().copied().collect();
+        if selected.is_empty() {
+            selected = models::MODELS.iter().collect();
+        }
+        (selected, out)
+    }
+}
+
+#[derive(Args)]
+pub struct PackageSystems {
+    /// Package only this system (repeatable; default: every system).
+    #[arg(long = "system", value_name = "NAME", value_parser = system_names().map(|n: String| systems::find(&n)))]
+    systems: Vec<Option<&'static systems::System>>,
+    /// Where to write the system files (default target/ssp).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+impl PackageSystems {
+    pub fn selection(&self) -> (Vec<&'static systems::System>, PathBuf) {
+        let out = self.out.clone().unwrap_or_else(|| target_dir().join("ssp"));
+        (select_systems(&self.systems), out)
+    }
+}
+
+fn select_systems(found: &[Option<&'static systems::System>]) -> Vec<&'static systems::System> {
+    // The parser accepts only the systems' names, so every lookup succeeded.
+    let selected: Vec<&'static systems::System> = found.iter().flatten().copied().collect();
+    if selected.is_empty() {
+        systems::SYSTEMS.iter().collect()
+    } else {
+        selected
+    }
+}
+
+#[derive(Args)]
+pub struct Fuzz {
+    /// Seconds of fuzzing per target.
+    #[arg(long, value_name = "N", default_value_t = fuzz::DEFAULT_SECONDS)]
+    pub seconds: u32,
+    /// The targets to run (default: every target).
+    #[arg(value_name = "TARGET", value_parser = fuzz_targets())]
+    targets: Vec<String>,
+}
+
+impl Fuzz {
+    pub fn selection(&self) -> Vec<&'static str> {
+        let all = fuzz::TARGETS.iter().copied();
+        if self.targets.is_empty() {
+            all.collect()
+        } else {
+            all.filter(|t| self.targets.iter().any(|n| n == t))
+                .collect()
+        }
+    }
+}
+
+#[derive(Args)]
+pub struct Test {
+    /// Arguments for pytest, after `--` (e.g. `cargo xtask test -- -k quadrotor -x`).
+    #[arg(last = true, value_name = "PYTEST_ARGS")]
+    pub pytest_args: Vec<String>,
+}
+
+#[derive(Args)]
+pub struct Plot {
+    /// The systems to plot (default: every system).
+    #[arg(value_name = "SYSTEM", value_parser = system_names().map(|n: String| systems::find(&n)))]
+    systems: Vec<Option<&'static systems::System>>,
+}
+
+impl Plot {
+    pub fn selection(&self) -> Vec<&'static systems::System> {
+        select_systems(&self.systems)
+    }
+}
+
+/// The parsed command; prints help or the error and exits on anything it refuses.
+pub fn parse() -> Command {
+    Cli::parse().command
+}
+
+/// For the unit tests: the command these arguments give, or clap's error text.
+#[cfg(test)]
+pub fn try_parse(args: &[&str]) -> Result<Command, clap::Error> {
+    Cli::try_parse_from(std::iter::once("cargo xtask").chain(args.iter().copied()))
+        .map(|cli| cli.command)
+}
