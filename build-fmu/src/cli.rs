@@ -168,10 +168,3 @@ impl Plot {
 pub fn parse() -> Command {
     Cli::parse().command
 }
-
-/// For the unit tests: the command these arguments give, or clap's error text.
-#[cfg(test)]
-pub fn try_parse(args: &[&str]) -> Result<Command, clap::Error> {
-    Cli::try_parse_from(std::iter::once("cargo xtask").chain(args.iter().copied()))
-        .map(|cli| cli.command)
-}

@@ -29,7 +29,10 @@ pub const MODELS: &[Entry] = &[
 
 /// Test-only FMUs (`tests/models/`): packaged by `cargo xtask test` into `target/fmu-test/`
 /// for the robustness suite, never among the shipped FMUs and without checked-in XML.
-pub const TEST_MODELS: &[Entry] = &[entry::<panic_probe::PanicProbe>("panic_probe")];
+pub const TEST_MODELS: &[Entry] = &[
+    entry::<panic_probe::PanicProbe>("panic_probe"),
+    entry::<rlc_circuit::RlcCircuit>("rlc_circuit"),
+];
 
 impl Entry {
     pub fn name(&self) -> &'static str {

@@ -2,8 +2,11 @@
 //! runtime and the modelDescription.xml writer both read. A model writes one
 //! [`ModelDeclaration`] as a `const`; nothing else describes its interface.
 
-/// Exponents of the SI base units (plus `rad`) that define a unit, as FMI's `<BaseUnit>` has them.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+/// A unit in SI base units, as FMI's `<BaseUnit>` has it: the exponents of kg, m, s, A, K,
+/// mol, cd and rad, and `value_in_base_units = factor * value + offset` (FMI 2.0 §2.2.2; a
+/// factor other than 1 makes `km` or `bar`, an offset `degC`). Build one with [`Unit::new`]
+/// and its exponent methods; [`crate::units`] has the common ones.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BaseUnit {
     pub kg: i8,
     pub m: i8,
@@ -13,9 +16,54 @@ pub struct BaseUnit {
     pub mol: i8,
     pub cd: i8,
     pub rad: i8,
+    pub factor: f64,
+    pub offset: f64,
 }
 
-/// A display unit: `value_in_display_unit = factor * value + offset`.
+impl BaseUnit {
+    /// Dimensionless, factor 1, offset 0: where every unit starts.
+    pub const ONE: BaseUnit = BaseUnit {
+        kg: 0,
+        m: 0,
+        s: 0,
+        a: 0,
+        k: 0,
+        mol: 0,
+        cd: 0,
+        rad: 0,
+        factor: 1.0,
+        offset: 0.0,
+    };
+
+    /// The exponents in FMI's attribute order, with their attribute names.
+    pub const fn exponents(&self) -> [(&'static str, i8); 8] {
+        [
+            ("kg", self.kg),
+            ("m", self.m),
+            ("s", self.s),
+            ("A", self.a),
+            ("K", self.k),
+            ("mol", self.mol),
+            ("cd", self.cd),
+            ("rad", self.rad),
+        ]
+    }
+
+    /// Whether two units measure the same quantity (equal exponents), whatever their factor
+    /// and offset.
+    pub const fn same_dimension(&self, other: &BaseUnit) -> bool {
+        self.kg == other.kg
+            && self.m == other.m
+            && self.s == other.s
+            && self.a == other.a
+            && self.k == other.k
+            && self.mol == other.mol
+            && self.cd == other.cd
+            && self.rad == other.rad
+    }
+}
+
+/// A display unit: `value_in_display_unit = factor * value + offset` (FMI 2.0 §2.2.2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DisplayUnit {
     pub name: &'static str,
@@ -23,12 +71,161 @@ pub struct DisplayUnit {
     pub offset: f64,
 }
 
-/// A unit as declared in `<UnitDefinitions>`.
+impl DisplayUnit {
+    /// A display unit that scales: `deg` for `rad` is `DisplayUnit::new("deg", 180 / pi)`.
+    pub const fn new(name: &'static str, factor: f64) -> DisplayUnit {
+        DisplayUnit {
+            name,
+            factor,
+            offset: 0.0,
+        }
+    }
+
+    /// A display unit with an offset: `degC` for `K` is `DisplayUnit::with_offset("degC",
+    /// 1.0, -273.15)`.
+    pub const fn with_offset(name: &'static str, factor: f64, offset: f64) -> DisplayUnit {
+        DisplayUnit {
+            name,
+            factor,
+            offset,
+        }
+    }
+}
+
+/// A unit as declared in `<UnitDefinitions>`. Every part has a `const` builder, so a model
+/// declares a unit of its own in one line:
+///
+/// ```
+/// use fmu_core::declaration::{DisplayUnit, Unit};
+/// use fmu_core::units::{KELVIN, SECOND, WATT};
+///
+/// // Thermal conductance, W/K, from the units it is made of.
+/// const WATT_PER_KELVIN: Unit = WATT.per(KELVIN, "W/K");
+/// // Or exponent by exponent: kg.m2/(s3.K).
+/// assert_eq!(WATT_PER_KELVIN, Unit::new("W/K").kg(1).m(2).s(-3).kelvin(-1));
+/// // A unit with a factor, and one with a display unit.
+/// const MINUTE: Unit = Unit::new("min").s(1).factor(60.0);
+/// const HERTZ: Unit = Unit::new("Hz").s(-1).display_units(&[DisplayUnit::new("rpm", 60.0)]);
+/// assert_eq!(SECOND.per(MINUTE, "s/min").base.factor, 1.0 / 60.0);
+/// # let _ = HERTZ;
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Unit {
     pub name: &'static str,
     pub base: BaseUnit,
     pub display_units: &'static [DisplayUnit],
+}
+
+impl Unit {
+    /// A dimensionless unit named `name`; the methods below add exponents, a factor, an
+    /// offset and display units.
+    pub const fn new(name: &'static str) -> Unit {
+        Unit {
+            name,
+            base: BaseUnit::ONE,
+            display_units: &[],
+        }
+    }
+
+    /// Exponent of kilogram.
+    pub const fn kg(mut self, exponent: i8) -> Unit {
+        self.base.kg = exponent;
+        self
+    }
+
+    /// Exponent of metre.
+    pub const fn m(mut self, exponent: i8) -> Unit {
+        self.base.m = exponent;
+        self
+    }
+
+    /// Exponent of second.
+    pub const fn s(mut self, exponent: i8) -> Unit {
+        self.base.s = exponent;
+        self
+    }
+
+    /// Exponent of ampere.
+    pub const fn ampere(mut self, exponent: i8) -> Unit {
+        self.base.a = exponent;
+        self
+    }
+
+    /// Exponent of kelvin.
+    pub const fn kelvin(mut self, exponent: i8) -> Unit {
+        self.base.k = exponent;
+        self
+    }
+
+    /// Exponent of mole.
+    pub const fn mol(mut self, exponent: i8) -> Unit {
+        self.base.mol = exponent;
+        self
+    }
+
+    /// Exponent of candela.
+    pub const fn cd(mut self, exponent: i8) -> Unit {
+        self.base.cd = exponent;
+        self
+    }
+
+    /// Exponent of radian.
+    pub const fn rad(mut self, exponent: i8) -> Unit {
+        self.base.rad = exponent;
+        self
+    }
+
+    /// `value_in_base_units = factor * value (+ offset)`: 1000 for `km`, 1e5 for `bar`.
+    pub const fn factor(mut self, factor: f64) -> Unit {
+        self.base.factor = factor;
+        self
+    }
+
+    /// `value_in_base_units = factor * value + offset`: 273.15 for `degC`.
+    pub const fn offset(mut self, offset: f64) -> Unit {
+        self.base.offset = offset;
+        self
+    }
+
+    /// The display units a host may offer; the first is each variable's `displayUnit`.
+    pub const fn display_units(mut self, display_units: &'static [DisplayUnit]) -> Unit {
+        self.display_units = display_units;
+        self
+    }
+
+    /// The product of two units, named `name` (exponents add, factors multiply). A unit
+    /// with an offset is refused at compile time: `degC.m` means nothing.
+    pub const fn times(self, other: Unit, name: &'static str) -> Unit {
+        self.combine(other, 1, name)
+    }
+
+    /// The quotient of two units, named `name` (`NEWTON.per(METRE, "N/m")`).
+    pub const fn per(self, other: Unit, name: &'static str) -> Unit {
+        self.combine(other, -1, name)
+    }
+
+    const fn combine(self, other: Unit, sign: i8, name: &'static str) -> Unit {
+        assert!(
+            self.base.offset == 0.0 && other.base.offset == 0.0,
+            "a unit with an offset cannot be multiplied or divided"
+        );
+        let (a, b) = (self.base, other.base);
+        let factor = if sign > 0 {
+            a.factor * b.factor
+        } else {
+            a.factor / b.factor
+        };
+        Unit::new(name)
+            .kg(a.kg + sign * b.kg)
+            .m(a.m + sign * b.m)
+            .s(a.s + sign * b.s)
+            .ampere(a.a + sign * b.a)
+            .kelvin(a.k + sign * b.k)
+            .mol(a.mol + sign * b.mol)
+            .cd(a.cd + sign * b.cd)
+            .rad(a.rad + sign * b.rad)
+            .factor(factor)
+    }
 }
 
 /// What a host may change in a parameter or input, checked value by value when it is set.

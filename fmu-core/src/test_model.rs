@@ -8,7 +8,7 @@
 //! - [`DrivenPendulum`]: nonlinear equations with every kind of dependency, for exact
 //!   derivatives: x1' = x2, x2' = -k sin(x1) - c x2 + u; y1 = x1^2 x2 + u^3, y2 = k x2.
 
-use crate::declaration::{BaseUnit, Initial, ModelDeclaration, Output, Real, Rule, State, Unit};
+use crate::declaration::{Initial, ModelDeclaration, Output, Real, Rule, State, Unit};
 use crate::model::{Differentiable, Model, Scalar};
 use crate::units::{DIMENSIONLESS, PER_SECOND, RADIAN, RADIAN_PER_SECOND, RADIAN_PER_SECOND2};
 use crate::{Documentation, Experiment};
@@ -84,20 +84,7 @@ impl Model for Toy {
 /// See the module documentation.
 pub struct DrivenPendulum;
 
-const PER_SECOND2: Unit = Unit {
-    name: "1/s2",
-    base: BaseUnit {
-        kg: 0,
-        m: 0,
-        s: -2,
-        a: 0,
-        k: 0,
-        mol: 0,
-        cd: 0,
-        rad: 0,
-    },
-    display_units: &[],
-};
+const PER_SECOND2: Unit = Unit::new("1/s2").s(-2);
 
 impl Model for DrivenPendulum {
     const DECLARATION: ModelDeclaration = ModelDeclaration {

@@ -109,24 +109,22 @@ pub fn guid<M: Model>() -> String {
     model_description::<M>().1
 }
 
-/// The non-zero exponents of a unit, as the attributes of a `<BaseUnit>` (FMI's and SSP's
-/// alike).
+/// The non-zero exponents of a unit, and its factor and offset when they are not 1 and 0, as
+/// the attributes of a `<BaseUnit>` (FMI's and SSP's alike).
 pub fn base_unit_attributes(b: &BaseUnit) -> Attributes {
-    let exponents = [
-        ("kg", b.kg),
-        ("m", b.m),
-        ("s", b.s),
-        ("A", b.a),
-        ("K", b.k),
-        ("mol", b.mol),
-        ("cd", b.cd),
-        ("rad", b.rad),
-    ];
-    exponents
+    let mut attrs: Attributes = b
+        .exponents()
         .iter()
         .filter(|(_, e)| *e != 0)
         .map(|(n, e)| (*n, e.to_string()))
-        .collect()
+        .collect();
+    if b.factor != 1.0 {
+        attrs.push(("factor", number(b.factor)));
+    }
+    if b.offset != 0.0 {
+        attrs.push(("offset", number(b.offset)));
+    }
+    attrs
 }
 
 fn unit_element(xml: &mut Xml, unit: &Unit) -> io::Result<()> {
