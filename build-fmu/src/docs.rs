@@ -1,5 +1,8 @@
-//! `documentation/index.html` of an FMU: the model's equations, variable table, default
-//! parameters and their source, all from the declaration.
+//! `documentation/index.html` of an FMU: the model's summary, a table of its variables with
+//! their units, its equations (preformatted, as the model source writes them), the source of
+//! its default parameters and how `fmi2DoStep` integrates, all from the declaration. One
+//! self-contained page: its style sheet is inline and it loads nothing, so it reads the same
+//! offline, from the unzipped FMU or inside a tool.
 
 use fmu_core::solver::settings::{self, Method, SolverSettings};
 use fmu_core::solver::{MAX_INTERNAL_STEPS, MIN_RELATIVE_TOLERANCE};
@@ -16,6 +19,28 @@ fn number(value: f64) -> String {
     format!("{value}")
 }
 
+/// The unit as the table shows it: its name, and the display unit a host may offer.
+fn unit_text(unit: &fmu_core::declaration::Unit) -> String {
+    match unit.display_units.first() {
+        Some(display) => format!("{} (shown in {})", unit.name, display.name),
+        None if unit.name == "1" => "1 (dimensionless)".to_string(),
+        None => unit.name.to_string(),
+    }
+}
+
+/// Inline, so that the page needs nothing beside itself.
+const STYLE: &str =
+    "body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,sans-serif;max-width:72em;\
+margin:2em auto;padding:0 1em;line-height:1.5;color:#1d2329}\
+h1{border-bottom:2px solid #2f6f9f;padding-bottom:.2em}h2{margin-top:1.8em;color:#2f6f9f}\
+table{border-collapse:collapse;width:100%;font-size:.95em}\
+th,td{border:1px solid #c8d1d9;padding:.35em .6em;text-align:left;vertical-align:top}\
+th{background:#e8eff5}tbody tr:nth-child(even){background:#f6f8fa}\
+td.number{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\
+code,pre{font-family:ui-monospace,'SFMono-Regular',Menlo,Consolas,monospace}\
+pre{background:#f6f8fa;border:1px solid #c8d1d9;padding:1em;overflow-x:auto;line-height:1.4}\
+.summary{font-size:1.05em}.note{color:#57606a}";
+
 pub fn index_html(decl: &ModelDeclaration) -> String {
     let mut rows = String::new();
     let mut row = |name: &str,
@@ -25,7 +50,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
                    start: String,
                    description: &str| {
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{vr}</td><td>{causality}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{causality}</td><td>{}</td><td class=\"number\">{}</td><td>{}</td><td class=\"number\">{vr}</td></tr>\n",
             escape(name),
             escape(unit),
             escape(&start),
@@ -37,7 +62,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
             p.name,
             p.value_reference,
             "parameter",
-            p.unit.name,
+            &unit_text(&p.unit),
             number(p.start),
             p.description,
         );
@@ -47,7 +72,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
             u.name,
             u.value_reference,
             "input",
-            u.unit.name,
+            &unit_text(&u.unit),
             number(u.start),
             u.description,
         );
@@ -61,7 +86,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
             s.name,
             s.value_reference,
             causality,
-            s.unit.name,
+            &unit_text(&s.unit),
             start,
             s.description,
         );
@@ -73,7 +98,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
             &name,
             s.derivative_value_reference,
             "local",
-            s.derivative_unit.name,
+            &unit_text(&s.derivative_unit),
             String::new(),
             &description,
         );
@@ -87,7 +112,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
             o.name,
             o.value_reference,
             causality,
-            o.unit.name,
+            &unit_text(&o.unit),
             start,
             o.description,
         );
@@ -111,7 +136,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
         settings::FIXED_STEP_NAME,
         settings::FIXED_STEP_VALUE_REFERENCE,
         "parameter (runtime)",
-        settings::FIXED_STEP_UNIT.name,
+        &unit_text(&settings::FIXED_STEP_UNIT),
         number(defaults.fixed_step),
         settings::FIXED_STEP_DESCRIPTION,
     );
@@ -128,12 +153,21 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
         .collect();
     let e = decl.default_experiment;
     format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{name}</title></head>\n<body>\n\
-         <h1>{name}</h1>\n<p>{summary}</p>\n<h2>Equations</h2>\n<pre>{equations}</pre>\n\
-         <h2>Variables</h2>\n<p>SI units throughout. Value references are stable across versions.</p>\n\
-         <table border=\"1\">\n<tr><th>name</th><th>value reference</th><th>causality</th><th>unit</th><th>start / default</th><th>description</th></tr>\n\
-         {rows}</table>\n<h2>Default parameters</h2>\n<p>{source}</p>\n\
-         <h2>Simulation</h2>\n<p>Default experiment: {start} s to {stop} s, communication step {step} s, tolerance {tolerance}.</p>\n\
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>{name}: FMI 2.0 FMU</title>\n<style>{style}</style>\n</head>\n<body>\n\
+         <h1>{name}</h1>\n<p class=\"summary\">{summary}</p>\n\
+         <p class=\"note\">An FMI 2.0 FMU for Model Exchange and Co-Simulation in one binary. This page describes \
+         the variables, the equations behind them and how the FMU integrates them.</p>\n\
+         <h2 id=\"variables-heading\">Variables</h2>\n\
+         <p>SI units throughout; where a unit reads \"shown in\", a host that offers display units may show the variable in that unit. Value references are \
+         stable across versions.</p>\n\
+         <table id=\"variables\">\n<thead><tr><th>name</th><th>causality</th><th>unit</th><th>start / default</th>\
+         <th>description</th><th>value reference</th></tr></thead>\n<tbody>\n{rows}</tbody>\n</table>\n\
+         <h2>Equations</h2>\n<pre id=\"equations\">{equations}</pre>\n\
+         <h2>Default parameters</h2>\n<p>{source}</p>\n\
+         <h2 id=\"solver\">Solver</h2>\n\
+         <p>Default experiment: {start} s to {stop} s, communication step {step} s, tolerance {tolerance}.</p>\n\
          <p>Inside <code>fmi2DoStep</code> the states are integrated by the method the parameter <code>solver</code> \
          (value reference {solver_vr}, fmi2SetInteger) selects, before initialization ends:</p>\n<ul>\n{methods}</ul>\n\
          <p>The adaptive methods keep each step's local error of state i below rtol (nominal_i + |x_i|) in the RMS norm, \
@@ -144,10 +178,12 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
          <p>A step that cannot be completed (a non-finite state or derivative, a step size too small to advance time, \
          or more than {max_steps} internal steps in one call) returns fmi2Discard: the instance keeps its last accepted \
          state and time, which fmi2GetRealStatus(fmi2LastSuccessfulTime) reports, and is in state stepFailed.</p>\n\
+         <h2>Interfaces</h2>\n\
          <p>The same binary is a Model Exchange FMU (the host integrates; no events). Both interfaces give exact \
          directional derivatives (dual numbers through the same equations), FMU states that can be saved, restored and \
          serialized, and, in Co-Simulation, input derivatives of orders 1 and 2 and output derivatives of orders 1 and 2.</p>\n\
          </body>\n</html>\n",
+        style = STYLE,
         name = escape(decl.name),
         summary = escape(decl.documentation.summary),
         equations = escape(decl.documentation.equations),

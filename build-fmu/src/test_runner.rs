@@ -66,8 +66,58 @@ pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
     Ok(python)
 }
 
+/// Headless Chromium for the documentation test: `$CHROMIUM`, or `chromium` on PATH, or, when
+/// neither runs and this runs as root (as CI does), Debian's `chromium` installed with apt-get.
+pub(crate) fn ensure_chromium() -> Result<(), String> {
+    let runs = |program: &str| {
+        Command::new(program)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if let Ok(program) = std::env::var("CHROMIUM") {
+        return if runs(&program) {
+            Ok(())
+        } else {
+            Err(format!("$CHROMIUM={program} does not run"))
+        };
+    }
+    if runs("chromium") {
+        return Ok(());
+    }
+    let root = Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| o.stdout.starts_with(b"0\n"));
+    if !root {
+        return Err(
+            "the documentation test needs headless Chromium: install it \
+                    (`sudo apt-get install -y chromium`) or point $CHROMIUM at a Chromium binary"
+                .to_string(),
+        );
+    }
+    println!("installing chromium (apt-get) for the documentation test");
+    run_command(
+        Command::new("apt-get").args(["update", "-qq"]),
+        "apt-get update",
+    )?;
+    run_command(
+        Command::new("apt-get")
+            .env("DEBIAN_FRONTEND", "noninteractive")
+            .args([
+                "install",
+                "-y",
+                "-qq",
+                "--no-install-recommends",
+                "chromium",
+            ]),
+        "apt-get install chromium",
+    )
+}
+
 pub fn run(pytest_args: &[String]) -> Result<(), String> {
     let root = workspace_root();
+    ensure_chromium()?;
     run_command(
         cargo().args(["test", "--workspace", "--quiet"]),
         "cargo test --workspace",

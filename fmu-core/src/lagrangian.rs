@@ -1,4 +1,4 @@
-//! Mechanical systems in Lagrangian form (seed Problem 4):
+//! Mechanical systems in Lagrangian form (NTNU TTK4130 exercise 10, Problem 4):
 //!
 //! ```text
 //! M(q) q'' + C(q, q') q' + g(q) = tau(q, u)
@@ -83,7 +83,7 @@ impl<T: Scalar, const N: usize> Configuration<T, N> {
         T::constant(0.5) * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)])
     }
 
-    /// C(q, q') with C_ij = sum_k Γ_ijk q'_k (seed 4f): C q' holds the Coriolis and
+    /// C(q, q') with C_ij = sum_k Γ_ijk q'_k (Problem 4f): C q' holds the Coriolis and
     /// centrifugal forces, and M' - 2C is skew-symmetric.
     pub fn coriolis_matrix(&self, velocity: &SVector<T, N>) -> SMatrix<T, N, N> {
         SMatrix::from_fn(|i, j| {
@@ -177,7 +177,7 @@ where
     }
 }
 
-/// The power q'^T tau(q, u) the inputs deliver: dE/dt equals it (seed 4g, passivity).
+/// The power q'^T tau(q, u) the inputs deliver: dE/dt equals it (Problem 4g, passivity).
 pub fn power<L, T, const N: usize, const P: usize>(p: &[T], u: &[T], x: &[T]) -> T
 where
     L: Lagrangian<N, P>,
@@ -211,8 +211,8 @@ const IDENTITY_TOLERANCE: f64 = 1e-12;
 
 /// The identities every Lagrangian system obeys, checked at [`IDENTITY_POINTS`] pseudo-random
 /// configurations (see [`sample_configurations`]) for a model crate's tests: M symmetric
-/// positive definite, and M' - 2C skew-symmetric with C from the Christoffel symbols (seed
-/// 4f). A message names the identity that fails and where.
+/// positive definite, and M' - 2C skew-symmetric with C from the Christoffel symbols
+/// (Problem 4f). A message names the identity that fails and where.
 pub fn check_identities<L, const N: usize, const P: usize>(
     p: &[f64; P],
     center: [f64; N],

@@ -1,4 +1,4 @@
-//! Double inverted pendulum on a cart (TTK4130 exercise 10, Problem 1, Kane's method).
+//! Double inverted pendulum on a cart (NTNU TTK4130 exercise 10, Problem 1, Kane's method).
 //!
 //! A cart of mass `m1` moves on a horizontal line (position `q1`), driven by a horizontal
 //! force `tau`. Two massless rods of lengths `l2` and `l3` are hinged independently on the
@@ -54,7 +54,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
     documentation: Documentation {
         summary: "A cart of mass m1 on a horizontal line, position q1, driven by a horizontal force tau. Two massless \
                   rods of lengths l2 and l3 are hinged independently on the cart and carry tip masses m2 and m3; q2 and \
-                  q3 are their angles from the upward vertical. Derived with Kane's method (TTK4130 exercise 10, \
+                  q3 are their angles from the upward vertical. Derived with Kane's method (NTNU TTK4130 exercise 10, \
                   Problem 1).",
         equations: "M(q) [q1'' q2'' q3'']^T = f(q, q', tau), solved for the accelerations by Cholesky factorisation:\n\
                     \n\

@@ -1,4 +1,4 @@
-//! Rotational–prismatic manipulator in a vertical plane (seed Problem 4).
+//! Rotational–prismatic manipulator in a vertical plane (NTNU TTK4130 exercise 10, Problem 4).
 //!
 //! Arm 1 rotates about a fixed joint, angle `q1` from the base x axis, its centre of mass at
 //! distance `l1` from the joint; arm 2 slides along arm 1, its centre of mass at distance `q2`
@@ -52,7 +52,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
         summary: "Arm 1 rotates in a vertical plane about a fixed joint, angle q1 from the base x axis, its centre of \
                   mass at distance l1 from the joint. Arm 2 slides along arm 1, its centre of mass at distance q2 from \
                   the joint. Gravity acts along -y of the base frame. tau1 is the joint torque, tau2 the force along \
-                  arm 2 (seed Problem 4). Arm 2 has no end stop: without a force tau2 that holds it, it slides off \
+                  arm 2 (NTNU TTK4130 exercise 10, Problem 4). Arm 2 has no end stop: without a force tau2 that holds it, it slides off \
                   along arm 1 as gravity and the centrifugal force pull it.",
         equations: "Lagrangian form M(q) q'' + C(q, q') q' + g(q) = tau, q = (q1, q2), tau = (tau1, tau2):\n\
                     \n\
@@ -163,23 +163,23 @@ mod tests {
     }
 
     #[test]
-    fn christoffel_coriolis_matrix_equals_the_seeds_matrix_of_problem_4d() {
+    fn christoffel_coriolis_matrix_equals_the_exercises_matrix_of_problem_4d() {
         let p = default_parameters();
         let m2 = p[1];
         for (q, dq) in random_states() {
             let at = lagrangian::configuration::<Manipulator, f64, COORDINATES, PARAMETERS>(&p, &q);
             let coriolis = at.coriolis_matrix(&Vector2::from(dq));
             let (q2, dq1, dq2) = (q[1], dq[0], dq[1]);
-            let seed = Matrix2::new(m2 * q2 * dq2, m2 * q2 * dq1, -m2 * q2 * dq1, 0.0);
+            let expected = Matrix2::new(m2 * q2 * dq2, m2 * q2 * dq1, -m2 * q2 * dq1, 0.0);
             assert!(
-                (coriolis - seed).norm() <= 1e-13 * (1.0 + seed.norm()),
-                "at q = {q:?}, q' = {dq:?}: C = {coriolis}, seed {seed}"
+                (coriolis - expected).norm() <= 1e-13 * (1.0 + expected.norm()),
+                "at q = {q:?}, q' = {dq:?}: C = {coriolis}, Problem 4d: {expected}"
             );
         }
     }
 
     #[test]
-    fn accelerations_satisfy_the_seeds_equations_of_motion() {
+    fn accelerations_satisfy_the_exercises_equations_of_motion() {
         let p = default_parameters();
         let [m1, m2, l1, izz1, izz2, g] = p;
         let (x, u) = ([0.4, 0.7, -1.3, 0.6], [0.8, -0.3]);

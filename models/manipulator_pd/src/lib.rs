@@ -1,5 +1,5 @@
-//! PD control with gravity compensation for the rotational–prismatic manipulator (seed
-//! Problem 4).
+//! PD control with gravity compensation for the rotational–prismatic manipulator (NTNU
+//! TTK4130 exercise 10, Problem 4).
 //!
 //! A controller FMU without states: `tau1` and `tau2` follow its inputs (the plant's joint
 //! positions and velocities, read by name, and the joint setpoints) at once, so it has direct
@@ -44,7 +44,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
     ],
     default_experiment: Experiment { start_time: 0.0, stop_time: 5.0, step_size: 0.005, tolerance: 1e-8 },
     documentation: Documentation {
-        summary: "PD control with gravity compensation for the manipulator of seed Problem 4: arm 1 rotates about a \
+        summary: "PD control with gravity compensation for the manipulator of NTNU TTK4130 exercise 10, Problem 4: arm 1 rotates about a \
                   fixed joint (q1), arm 2 slides along it (q2). No states: the outputs follow the inputs at once (direct \
                   feedthrough); a co-simulation master samples them at the communication step. Connect q1, q2, dq1, \
                   dq2 to the Manipulator outputs of the same names and tau1, tau2 to its inputs.",

@@ -1,4 +1,4 @@
-//! LQR state feedback for the double inverted pendulum on a cart (seed Problem 1).
+//! LQR state feedback for the double inverted pendulum on a cart (NTNU TTK4130 exercise 10, Problem 1).
 //!
 //! A controller FMU without states: its output `tau` is computed from its inputs (the plant's
 //! states, read by name: `q1` .. `dq3`, and the reference cart position `q1_ref`) and its
@@ -6,7 +6,7 @@
 //! feedthrough, which its ModelStructure declares. A co-simulation master samples it at the
 //! communication step and holds `tau` over the step.
 //!
-//! The default gains are an LQR design on the seed's linearisation at the upright
+//! The default gains are an LQR design on the exercise's linearisation at the upright
 //! equilibrium, computed by `tests/pendulum_lqr_design.py` (weights and method documented
 //! there and in the FMU's documentation); a test keeps these defaults equal to what the
 //! script computes.
@@ -45,7 +45,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
     outputs: &[Output::calculated("tau", 20, NEWTON, "Horizontal force on the cart, -K (x - x_ref) limited to [-tau_max, tau_max]")],
     default_experiment: Experiment { start_time: 0.0, stop_time: 10.0, step_size: 0.005, tolerance: 1e-8 },
     documentation: Documentation {
-        summary: "State feedback for the cart with two inverted pendulums (seed Problem 1): tau = -K (x - x_ref), \
+        summary: "State feedback for the cart with two inverted pendulums (NTNU TTK4130 exercise 10, Problem 1): tau = -K (x - x_ref), \
                   x = (q1, q2, q3, dq1, dq2, dq3), x_ref = (q1_ref, 0, 0, 0, 0, 0), limited to +-tau_max. No states: \
                   the output follows the inputs at once (direct feedthrough); a co-simulation master samples it at \
                   the communication step. Connect q1..dq3 to the DoubleInvertedPendulum outputs of the same names and \

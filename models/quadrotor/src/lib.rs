@@ -1,11 +1,11 @@
-//! Quadrotor (seed Problems 2 and 3, after Mellinger, Michael and Kumar, "Trajectory
+//! Quadrotor (NTNU TTK4130 exercise 10, Problems 2 and 3, after Mellinger, Michael and Kumar, "Trajectory
 //! generation and control for precise aggressive maneuvers with quadrotors", IJRR 31(5), 2012).
 //!
 //! A rigid body of mass `m` with inertia matrix `J` about its centre of mass (body axes) and
 //! four rotors at arm length `L`, driven by the rotor thrusts `F1..F4` and reaction torques
 //! `T1..T4`. The inertial frame has z up and gravity `-g` along z.
 //!
-//! The seed describes the attitude by Z-X-Y Euler angles, R_b^i = R_z(alpha) R_x(beta)
+//! The exercise describes the attitude by Z-X-Y Euler angles, R_b^i = R_z(alpha) R_x(beta)
 //! R_y(gamma), whose kinematics phi' = E^-1(phi) omega are singular at beta = ±pi/2, a point
 //! that the aggressive manoeuvres of the cited paper (flips) pass through. So the attitude is
 //! integrated as a unit quaternion (local states `quaternion_w..quaternion_z`, calculated from
@@ -138,7 +138,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
     default_experiment: Experiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01, tolerance: 1e-8 },
     documentation: Documentation {
         summary: "A quadrotor as a rigid body of mass m with inertia matrix J about its centre of mass (body axes), four \
-                  rotors at arm length L, driven by the rotor thrusts F1..F4 and reaction torques T1..T4 (seed Problems 2 \
+                  rotors at arm length L, driven by the rotor thrusts F1..F4 and reaction torques T1..T4 (NTNU TTK4130 exercise 10, Problems 2 \
                   and 3, after Mellinger, Michael and Kumar, Trajectory generation and control for precise aggressive \
                   maneuvers with quadrotors, IJRR 31(5), 2012). Inertial frame z up, gravity -g along z. The attitude \
                   is integrated as a unit quaternion, free of the singularity of the Euler-angle kinematics at beta = \
@@ -155,7 +155,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
                     Problem 2, rotation (omega the body angular velocity):\n\
                     \x20 J omega' = tau - omega x (J omega),  J = [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]\n\
                     \n\
-                    Attitude kinematics, unit quaternion q = (w, x, y, z) instead of the seed's phi' = E^-1(phi) omega:\n\
+                    Attitude kinematics, unit quaternion q = (w, x, y, z) instead of the exercise's phi' = E^-1(phi) omega:\n\
                     \x20 q' = 1/2 q * (0, omega) + k (1 - |q|^2) q,   k = 1 1/s   (* the Hamilton product; the last term\n\
                     \x20      pulls the integrator's norm drift back to |q| = 1 and is zero on it)\n\
                     \x20 R_b^i = R(q / |q|) = [[1-2(y^2+z^2), 2(xy-wz),     2(xz+wy)    ],\n\
@@ -175,7 +175,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
                            University of Pennsylvania; rotorpy/vehicles/hummingbird_params.py, \
                            https://github.com/spencerfolk/rotorpy): m = 0.5 kg, J = diag(3.65e-3, 3.68e-3, 7.03e-3) kg.m2 \
                            (products of inertia 0), rotors 0.17 m from the centre of mass, taken here as the arm length L \
-                           of the seed's plus configuration. Standard gravity 9.81 m/s2. The inputs start at hover: \
+                           of the exercise's plus configuration. Standard gravity 9.81 m/s2. The inputs start at hover: \
                            each rotor carries m g / 4.",
     },
 };
@@ -337,8 +337,8 @@ mod tests {
         DECLARATION.inputs.iter().map(|v| v.start).collect()
     }
 
-    /// R_z(alpha) R_x(beta) R_y(gamma), each written out as the seed defines it.
-    fn seed_rotation(alpha: f64, beta: f64, gamma: f64) -> Matrix3<f64> {
+    /// R_z(alpha) R_x(beta) R_y(gamma), each written out as the exercise defines it.
+    fn exercise_rotation(alpha: f64, beta: f64, gamma: f64) -> Matrix3<f64> {
         let (sa, ca) = alpha.sin_cos();
         let (sb, cb) = beta.sin_cos();
         let (sg, cg) = gamma.sin_cos();
@@ -367,15 +367,15 @@ mod tests {
     }
 
     #[test]
-    fn quaternion_of_euler_angles_gives_the_seeds_z_x_y_rotation_and_back() {
+    fn quaternion_of_euler_angles_gives_the_exercises_z_x_y_rotation_and_back() {
         for [alpha, beta, gamma] in angle_grid() {
             let q = attitude_of_euler_angles(alpha, beta, gamma);
             assert!((q.norm() - 1.0).abs() < 1e-15);
             let r = rotation_matrix(&q);
-            let seed = seed_rotation(alpha, beta, gamma);
+            let expected = exercise_rotation(alpha, beta, gamma);
             assert!(
-                (r - seed).norm() < 1e-14,
-                "R at {alpha}, {beta}, {gamma}: {r} vs {seed}"
+                (r - expected).norm() < 1e-14,
+                "R at {alpha}, {beta}, {gamma}: {r} vs {expected}"
             );
             let back = euler_angles(&r);
             for (a, b) in back.iter().zip([alpha, beta, gamma]) {
@@ -400,7 +400,7 @@ mod tests {
             let [alpha, beta, gamma] = euler_angles(&r);
             assert!(alpha.is_finite() && beta.is_finite() && gamma.is_finite());
             assert!((beta - std::f64::consts::FRAC_PI_2).abs() < 1e-8);
-            assert!((seed_rotation(alpha, beta, gamma) - r).norm() < 1e-8);
+            assert!((exercise_rotation(alpha, beta, gamma) - r).norm() < 1e-8);
         }
     }
 
@@ -415,8 +415,8 @@ mod tests {
     }
 
     #[test]
-    fn quaternion_rate_gives_the_seeds_euler_angle_rates() {
-        // The seed's kinematics, Problem 2: omega = E(phi) (alpha', beta', gamma') with, for
+    fn quaternion_rate_gives_the_exercises_euler_angle_rates() {
+        // The exercise's kinematics, Problem 2: omega = E(phi) (alpha', beta', gamma') with, for
         // Z-X-Y, E = [[-cos beta sin gamma, cos gamma, 0], [sin beta, 0, 1],
         // [cos beta cos gamma, sin gamma, 0]]. The Euler angles of the quaternion moved along
         // q' for a short time change at E^-1 omega.

@@ -1,6 +1,6 @@
-//! Position and attitude controller for the quadrotor (seed Problems 2 and 3), in the structure
+//! Position and attitude controller for the quadrotor (NTNU TTK4130 exercise 10, Problems 2 and 3), in the structure
 //! of Mellinger and Kumar, "Minimum snap trajectory generation and control for quadrotors",
-//! ICRA 2011, the controller of the seed's cited paper (Mellinger, Michael and Kumar, IJRR
+//! ICRA 2011, the controller of the paper the exercise cites (Mellinger, Michael and Kumar, IJRR
 //! 31(5), 2012):
 //!
 //! 1. the desired force from the position error, PD plus gravity feed-forward;
@@ -92,7 +92,7 @@ pub const DECLARATION: ModelDeclaration = ModelDeclaration {
     ],
     default_experiment: Experiment { start_time: 0.0, stop_time: 10.0, step_size: 0.005, tolerance: 1e-8 },
     documentation: Documentation {
-        summary: "Position and attitude controller for the Quadrotor FMU (seed Problems 2 and 3) in the structure of \
+        summary: "Position and attitude controller for the Quadrotor FMU (NTNU TTK4130 exercise 10, Problems 2 and 3) in the structure of \
                   Mellinger and Kumar (ICRA 2011; the controller of Mellinger, Michael and Kumar, IJRR 31(5), 2012): \
                   desired force from the position error, desired attitude from that force and the yaw setpoint, \
                   moments from the attitude error on SO(3), then rotor thrusts and torques through the quadrotor's \
