@@ -4,7 +4,7 @@
   inputs) agrees with central finite differences of the FMU's own values: for every model in
   Model Exchange, and for the pendulum in Co-Simulation too.
 - At the upright equilibrium, A and B assembled from directional derivatives equal the
-  linearisation derived by hand from the seed equations (below).
+  linearisation derived by hand from the exercise's equations (below).
 - The `dependencies` of <Outputs> and <Derivatives> are the sparsity of a Jacobian found by
   finite differences, and each `constant` entry is the same number everywhere.
 """

@@ -1,7 +1,7 @@
 """Model Exchange through the same binary, for every packaged model: the <ModelExchange>
 element, fmpy's CVODE against the Co-Simulation run, the nominals; and, on the pendulum, the
 Model Exchange call sequence through fmpy's FMU2Model and a host-side integration against the
-scipy reference (``reference.py``, from the seed equations).
+scipy reference (``reference.py``, from the equations of NTNU TTK4130 exercise 10).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The seed's energy theory (Problem 4g) through the packaged FMUs of both Lagrangian
+"""The energy theory of NTNU TTK4130 exercise 10 (Problem 4g) through the packaged FMUs of both Lagrangian
 systems, the double inverted pendulum and the manipulator.
 
 For M(q) q'' + C(q, q') q' + g(q) = tau with M' - 2C skew-symmetric, the energy
@@ -10,7 +10,7 @@ E = 1/2 q'^T M q' + U obeys dE/dt = q'^T tau (passivity). So:
   over the FMU's own states, with no quadrature error.
 
 The structural half of the theory (M symmetric positive definite, M' - 2C skew-symmetric,
-the manipulator's C equal to the seed's matrix) is pinned by the crates' unit tests.
+the manipulator's C equal to the exercise's matrix) is pinned by the crates' unit tests.
 Relative errors are taken against ``cosim.energy_scale``.
 """
 

@@ -1,4 +1,4 @@
-"""The packaged Manipulator.fmu against an independent integration of the seed's equations
+"""The packaged Manipulator.fmu against an independent integration of the equations of NTNU TTK4130 exercise 10, Problem 4
 (``reference_manipulator.py``, scipy DOP853 at rtol = atol = 1e-12), with non-zero initial
 states and time-varying inputs that the host applies step by step.
 

@@ -1,6 +1,6 @@
 """The packaged Quadrotor.fmu through fmpy's low-level FMU2Slave: closed-form motions
 (hover, free fall, constant yaw torque), a flip through the Euler-angle singularity, and
-agreement with an independent integration of the seed's 12 Euler-angle ODEs
+agreement with an independent integration of the 12 Euler-angle ODEs of NTNU TTK4130 exercise 10, Problems 2 and 3
 (``reference_quadrotor.py``) where those are valid.
 
 The checks every FMU passes (fmpy validate, fmutool, libcosim, ...) are in
@@ -170,9 +170,9 @@ def test_away_from_the_singularity_the_trajectory_matches_the_seeds_euler_angle_
         f"max |FMU - Euler-angle reference| = {error.max():.3e} for {STATES[worst[1]]} at "
         f"t = {run.time[worst[0]]:.2f} s; " + ", ".join(f"{n} {e:.1e}" for n, e in zip(STATES, error.max(axis=0)))
     )
-    # R is the seed's R_z(alpha) R_x(beta) R_y(gamma) of the reference's angles.
-    seed_rotation = np.array([ref.rotation(*angles) for angles in expected[:, 6:9]])
-    assert np.abs(_rotation(run) - seed_rotation).max() <= 1e-6
+    # R is the exercise's R_z(alpha) R_x(beta) R_y(gamma) of the reference's angles.
+    exercise_rotation = np.array([ref.rotation(*angles) for angles in expected[:, 6:9]])
+    assert np.abs(_rotation(run) - exercise_rotation).max() <= 1e-6
 
 
 def test_initial_attitude_is_set_through_the_euler_angles_and_reads_back(fmu_path, tmp_path):

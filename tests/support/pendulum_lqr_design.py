@@ -4,7 +4,7 @@ Run ``python tests/support/pendulum_lqr_design.py`` to print them; the test
 ``test_pendulum_lqr_defaults_equal_the_lqr_design`` in ``test_systems.py``
 fails when the controller's declared defaults drift from what this computes.
 
-The plant is the seed's Problem 1, cart with two independently hinged
+The plant is NTNU TTK4130 exercise 10, Problem 1, cart with two independently hinged
 inverted pendulums, M(q) q'' = f(q, q', tau) with (angles from the upward
 vertical)::
 

@@ -1,6 +1,6 @@
-"""Independent reference model of the rotational-prismatic manipulator (seed Problem 4).
+"""Independent reference model of the rotational-prismatic manipulator (NTNU TTK4130 exercise 10, Problem 4).
 
-Written from the seed's equations of motion, not from the Rust crate:
+Written from the exercise's equations of motion, not from the Rust crate:
 
     (m1 l1^2 + Izz1 + Izz2 + m2 q2^2) q1'' + 2 m2 q2 q2' q1' + (m1 l1 + m2 q2) g cos q1 = tau1
     m2 q2'' - m2 q2 q1'^2 + m2 g sin q1 = tau2

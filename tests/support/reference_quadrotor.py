@@ -1,7 +1,7 @@
-"""Independent reference model of the quadrotor: the seed's 12 ODEs with Z-X-Y Euler angles.
+"""Independent reference model of the quadrotor: the 12 ODEs of NTNU TTK4130 exercise 10 with Z-X-Y Euler angles.
 
-Written from the seed's Problems 2 and 3 (after Mellinger, Michael and Kumar, IJRR 2012),
-not from the Rust crate, and on purpose in the seed's own attitude coordinates (the FMU
+Written from Problems 2 and 3 (after Mellinger, Michael and Kumar, IJRR 2012),
+not from the Rust crate, and on purpose in the exercise's own attitude coordinates (the FMU
 integrates a quaternion instead):
 
     R = R_z(alpha) R_x(beta) R_y(gamma)
