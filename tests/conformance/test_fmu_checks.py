@@ -129,12 +129,14 @@ def test_documentation_states_equations_variables_with_units_defaults_and_their_
     for variable in description.modelVariables:
         row = rows.get(variable.name.replace("&", "&amp;"))
         assert row is not None, f"variable {variable.name} is missing from the table"
-        # An Enumeration (the runtime's solver) has no unit: an empty cell.
+        cells = re.findall(r"<td[^>]*>(.*?)</td>", row)
+        # An Enumeration (the runtime's solver) has no unit: an empty cell. A unit with a
+        # display unit reads "rad (shown in deg)".
         unit = variable.unit or ""
-        assert f"<td>{unit}</td>" in row, f"{variable.name}: unit {variable.unit} not in {row}"
+        assert cells[2].split(" (")[0] == unit, f"{variable.name}: unit {variable.unit} not in {row}"
         if variable.causality == "parameter":
             # The XML and the table print a number the same way.
-            assert f"<td>{variable.start}</td>" in row, f"default of {variable.name} ({variable.start}) not in {row}"
+            assert cells[3] == str(variable.start), f"default of {variable.name} ({variable.start}) not in {row}"
 
 
 # --------------------------------------------------------------------------
