@@ -44,7 +44,8 @@ pub enum Command {
     /// Run every test: the crates' unit tests, then the FMUs and systems through fmpy, fmutool, libcosim,
     /// Ecos and headless Chromium, then a bounded fuzzing run.
     Test(Test),
-    /// Solver accuracy per cost against scipy, and nanoseconds per fmi2DoStep (prints tables, asserts nothing).
+    /// Solver accuracy per cost against scipy, nanoseconds per fmi2DoStep, instantiate + free and .so size
+    /// (prints tables, asserts nothing).
     Bench,
     /// Run the closed loops in libcosim and write docs/img/<System>.png.
     Plot(Plot),

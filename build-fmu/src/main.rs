@@ -13,11 +13,13 @@
 //! - `test [-- PYTEST_ARGS]`: every test of the project: the crates' unit tests, then the
 //!   packaged FMUs and systems through third-party hosts in a Python virtual environment it
 //!   creates itself, then a bounded fuzzing run.
-//! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, and the
-//!   time of one `fmi2DoStep`; prints tables, asserts nothing.
+//! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, the time
+//!   of one `fmi2DoStep`, and what an instance costs a native host (`.so` size,
+//!   fmi2Instantiate + fmi2FreeInstance, first-instance RSS); prints tables, asserts nothing.
 //! - `plot [SYSTEM ...]`: runs each closed loop in libcosim and writes `docs/img/<System>.png`.
 
 mod bench;
+mod bench_instantiate;
 mod cli;
 mod docs;
 mod elf;
