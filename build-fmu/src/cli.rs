@@ -46,7 +46,7 @@ pub enum Command {
     Test(Test),
     /// Solver accuracy per cost against scipy, nanoseconds per fmi2DoStep, instantiate + free and .so size
     /// (prints tables, asserts nothing).
-    Bench,
+    Bench(Bench),
     /// Run the closed loops in libcosim and write docs/img/<System>.png.
     Plot(Plot),
 }
@@ -147,9 +147,20 @@ impl Fuzz {
 
 #[derive(Args)]
 pub struct Test {
+    /// Rewrite the README's generated figures instead of failing when they differ (a full run
+    /// compares them).
+    #[arg(long)]
+    pub update_readme: bool,
     /// Arguments for pytest, after `--` (e.g. `cargo xtask test -- -k quadrotor -x`).
     #[arg(last = true, value_name = "PYTEST_ARGS")]
     pub pytest_args: Vec<String>,
+}
+
+#[derive(Args)]
+pub struct Bench {
+    /// Write the accuracy tables into the README.
+    #[arg(long)]
+    pub update_readme: bool,
 }
 
 #[derive(Args)]

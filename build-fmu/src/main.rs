@@ -10,12 +10,15 @@
 //!   SSP archive and OSP folder (`target/ssp/`).
 //! - `fuzz [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, a bounded run each.
 //! - `venv`: the Python environment of the tests (`target/venv`), nothing else.
-//! - `test [-- PYTEST_ARGS]`: every test of the project: the crates' unit tests, then the
-//!   packaged FMUs and systems through third-party hosts in a Python virtual environment it
-//!   creates itself, then a bounded fuzzing run.
-//! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, the time
-//!   of one `fmi2DoStep`, and what an instance costs a native host (`.so` size,
-//!   fmi2Instantiate + fmi2FreeInstance, first-instance RSS); prints tables, asserts nothing.
+//! - `test [--update-readme] [-- PYTEST_ARGS]`: every test of the project: the crates' unit
+//!   tests, then the packaged FMUs and systems through third-party hosts in a Python virtual
+//!   environment it creates itself, then a bounded fuzzing run. A full run (no pytest
+//!   arguments) fails when the README's generated figures differ from its own;
+//!   `--update-readme` rewrites them instead.
+//! - `bench [--update-readme]`: accuracy per cost of the solvers inside `fmi2DoStep` against
+//!   scipy, the time of one `fmi2DoStep`, and what an instance costs a native host (`.so`
+//!   size, fmi2Instantiate + fmi2FreeInstance, first-instance RSS); prints tables, asserts
+//!   nothing; with `--update-readme` it writes the accuracy tables into the README.
 //! - `plot [SYSTEM ...]`: runs each closed loop in libcosim and writes `docs/img/<System>.png`.
 
 mod bench;
@@ -92,8 +95,8 @@ fn run(command: Command) -> Result<(), String> {
             println!("the Python environment is ready: {}", python.display());
             Ok(())
         }
-        Command::Test(a) => test_runner::run(&a.pytest_args),
-        Command::Bench => bench::run(),
+        Command::Test(a) => test_runner::run(&a.pytest_args, a.update_readme),
+        Command::Bench(a) => bench::run(a.update_readme),
         Command::Plot(a) => test_runner::plot(&a.selection()),
     }
 }

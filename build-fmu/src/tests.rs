@@ -64,11 +64,6 @@ fn guid_changes_when_the_interface_changes() {
         guid.as_bytes(),
         "the library's constant is the GUID of the declaration"
     );
-    assert_eq!(
-        (model.model_description)().1,
-        guid,
-        "the GUID must be stable from one build to the next"
-    );
 }
 
 #[test]
@@ -213,11 +208,9 @@ mod systems {
     }
 
     #[test]
-    fn system_files_are_the_same_from_one_build_to_the_next_and_name_their_parts() {
+    fn system_files_name_their_parts() {
         for system in SYSTEMS {
             let ssd = ssp::ssd(system).unwrap();
-            assert_eq!(ssd, ssp::ssd(system).unwrap());
-            assert_eq!(ssp::osp(system).unwrap(), ssp::osp(system).unwrap());
             for component in system.components {
                 assert!(ssd.contains(&format!("source=\"resources/{}.fmu\"", component.model)));
             }

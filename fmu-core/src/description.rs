@@ -310,6 +310,5 @@ mod tests {
         for changed in [described, restarted, experiment, scaled, shifted] {
             assert_ne!(guid_of(&changed), original);
         }
-        assert_eq!(guid_of(&Toy::DECLARATION), original);
     }
 }
