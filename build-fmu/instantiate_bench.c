@@ -7,8 +7,10 @@
  *       before and just after the first fmi2Instantiate (Co-Simulation), in all and its
  *       anonymous part (heap; the rest is file pages: the library's code, which the kernel
  *       maps in blocks around each page first executed), frees that instance, then times
- *       PAIRS of fmi2Instantiate + fmi2FreeInstance in 7 batches and prints
- *       "INSTANTIATE ns_per_pair_median first_instance_rss_kib first_instance_anonymous_kib".
+ *       PAIRS of fmi2Instantiate + fmi2FreeInstance in 7 batches, by the thread's CPU time
+ *       (on a shared machine the wall time also counts the time other processes run), and
+ *       prints "INSTANTIATE cpu_ns_per_pair_median wall_ns_per_pair_median
+ *       first_instance_rss_kib first_instance_anonymous_kib".
  *
  * The FMI types come from the standard's headers (fmpy ships them; -I that folder).
  */
@@ -58,9 +60,9 @@ static struct memory memory(void) {
     return m;
 }
 
-static double now_ns(void) {
+static double now_ns(clockid_t clock) {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(clock, &t);
     return (double)t.tv_sec * 1e9 + (double)t.tv_nsec;
 }
 
@@ -86,18 +88,20 @@ int main(int argc, char **argv) {
     if (!first) die("fmi2Instantiate returned NULL");
     free_instance(first);
 
-    double per_pair[BATCHES];
+    double cpu[BATCHES], wall[BATCHES];
     for (int b = 0; b < BATCHES; b++) {
-        double start = now_ns();
+        double cpu_start = now_ns(CLOCK_THREAD_CPUTIME_ID), wall_start = now_ns(CLOCK_MONOTONIC);
         for (long i = 0; i < pairs; i++) {
             fmi2Component c = instantiate("bench", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
             if (!c) die("fmi2Instantiate returned NULL");
             free_instance(c);
         }
-        per_pair[b] = (now_ns() - start) / (double)pairs;
+        cpu[b] = (now_ns(CLOCK_THREAD_CPUTIME_ID) - cpu_start) / (double)pairs;
+        wall[b] = (now_ns(CLOCK_MONOTONIC) - wall_start) / (double)pairs;
     }
-    qsort(per_pair, BATCHES, sizeof per_pair[0], by_value);
-    printf("INSTANTIATE %.0f %ld %ld\n", per_pair[BATCHES / 2], after.rss_kib - before.rss_kib,
+    qsort(cpu, BATCHES, sizeof cpu[0], by_value);
+    qsort(wall, BATCHES, sizeof wall[0], by_value);
+    printf("INSTANTIATE %.0f %.0f %ld %ld\n", cpu[BATCHES / 2], wall[BATCHES / 2], after.rss_kib - before.rss_kib,
            after.anonymous_kib - before.anonymous_kib);
     return 0;
 }

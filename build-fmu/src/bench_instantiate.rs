@@ -1,7 +1,9 @@
 //! `cargo xtask bench`, the cost of an instance: compiles `build-fmu/instantiate_bench.c` (a
 //! small native host that loads a library with dlopen, as a simulator does) against the FMI
 //! 2.0 headers fmpy ships, runs it on each model's released library and prints one Markdown
-//! table: the `.so` size, fmi2Instantiate + fmi2FreeInstance in ns (median of 7 batches) and
+//! table: the `.so` size, fmi2Instantiate + fmi2FreeInstance in ns of the host thread's CPU
+//! time (and of wall time, which on a shared machine also counts other processes; medians of
+//! 7 batches) and
 //! the resident set size the first instance adds, in all and its anonymous part (heap; the
 //! rest is the library's code pages, which the kernel maps in blocks of up to 64 KiB around
 //! each page first executed). Goals (issue 10): under 2 us and under 64 KiB. A benchmark: it
@@ -52,9 +54,9 @@ pub fn run(python: &Path) -> Result<(), String> {
          median of 7 batches; goals: under 2000 ns and under 64 KiB):\n"
     );
     println!(
-        "| model | .so size [KiB] | fmi2Instantiate + fmi2FreeInstance [ns] | RSS added by the first instance [KiB] | of which anonymous (heap) [KiB] |"
+        "| model | .so size [KiB] | fmi2Instantiate + fmi2FreeInstance, CPU [ns] | wall [ns] | RSS added by the first instance [KiB] | of which anonymous (heap) [KiB] |"
     );
-    println!("|---|---:|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---:|---:|");
     for model in MODELS {
         let library = target_dir().join("release").join(model.library_file());
         let size = std::fs::metadata(&library)
@@ -73,7 +75,7 @@ pub fn run(python: &Path) -> Result<(), String> {
             .find_map(|line| line.strip_prefix("INSTANTIATE "))
             .map(|rest| rest.split_whitespace().collect())
             .unwrap_or_default();
-        let [ns, rss, anonymous] = fields[..] else {
+        let [cpu, wall, rss, anonymous] = fields[..] else {
             return Err(format!(
                 "instantiate_bench on {}: {}{}",
                 model.name(),
@@ -82,7 +84,7 @@ pub fn run(python: &Path) -> Result<(), String> {
             ));
         };
         println!(
-            "| {} | {} | {ns} | {rss} | {anonymous} |",
+            "| {} | {} | {cpu} | {wall} | {rss} | {anonymous} |",
             model.name(),
             size / 1024
         );
