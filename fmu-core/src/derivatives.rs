@@ -26,30 +26,73 @@ use crate::variables::{is_known, Phase};
 /// the input derivatives `fmi2SetRealInputDerivatives` accepts.
 pub const MAX_DERIVATIVE_ORDER: usize = 2;
 
-/// Work arrays for one model, in declaration order.
-pub struct Duals {
-    p: Vec<Dual64>,
-    u: Vec<Dual64>,
-    x: Vec<Dual64>,
-    dx: Vec<Dual64>,
-    y: Vec<Dual64>,
-    /// Before initialization ends: the outputs as knowns (those with `initial="exact"`).
-    y_known: Vec<Dual64>,
-    exact_states: Vec<bool>,
-    exact_outputs: Vec<bool>,
-    initializing: bool,
-    p2: Vec<Dual2_64>,
-    u2: Vec<Dual2_64>,
-    x2: Vec<Dual2_64>,
-    y2: Vec<Dual2_64>,
-    /// The last [`Duals::time_derivatives`]: x'' per state, y' and y'' per output.
-    state_second: Vec<f64>,
-    output_first: Vec<f64>,
-    output_second: Vec<f64>,
+/// `K` consecutive arrays in one allocation (an instance's work arrays are many and small:
+/// one allocation per element type keeps `fmi2Instantiate` cheap).
+struct Arrays<T, const K: usize> {
+    data: Vec<T>,
+    /// Where each array ends in `data`.
+    ends: [usize; K],
 }
 
-fn duals<T: Clone + From<f64>>(n: usize) -> Vec<T> {
-    vec![T::from(0.0); n]
+impl<T: Clone, const K: usize> Arrays<T, K> {
+    fn new(value: T, lengths: [usize; K]) -> Arrays<T, K> {
+        let mut ends = [0; K];
+        let mut end = 0;
+        for (e, n) in ends.iter_mut().zip(lengths) {
+            end += n;
+            *e = end;
+        }
+        Arrays {
+            data: vec![value; end],
+            ends,
+        }
+    }
+
+    fn get(&self, k: usize) -> &[T] {
+        let start = if k == 0 { 0 } else { self.ends[k - 1] };
+        &self.data[start..self.ends[k]]
+    }
+
+    /// Every array, mutably.
+    fn all_mut(&mut self) -> [&mut [T]; K] {
+        let mut rest: &mut [T] = &mut self.data;
+        let mut start = 0;
+        std::array::from_fn(|k| {
+            let (part, tail) = std::mem::take(&mut rest).split_at_mut(self.ends[k] - start);
+            start = self.ends[k];
+            rest = tail;
+            part
+        })
+    }
+}
+
+/// The first-order arrays, by index into [`Duals`]'s `first`.
+const P: usize = 0;
+const U: usize = 1;
+const X: usize = 2;
+const DX: usize = 3;
+const Y: usize = 4;
+/// Before initialization ends: the outputs as knowns (those with `initial="exact"`).
+const Y_KNOWN: usize = 5;
+/// The exact flags, by index into `exact`.
+const STATES: usize = 0;
+const OUTPUTS: usize = 1;
+/// The results of [`Duals::time_derivatives`], by index into `results`: x'' per state, y'
+/// and y'' per output.
+const STATE_SECOND: usize = 0;
+const OUTPUT_FIRST: usize = 1;
+const OUTPUT_SECOND: usize = 2;
+
+/// Work arrays for one model, in declaration order.
+pub struct Duals {
+    /// p, u, x, dx, y, y_known in `Dual64`.
+    first: Arrays<Dual64, 6>,
+    /// p, u, x, y in `Dual2_64`.
+    second: Arrays<Dual2_64, 4>,
+    /// Whether each state and each output has `initial="exact"`.
+    exact: Arrays<bool, 2>,
+    initializing: bool,
+    results: Arrays<f64, 3>,
 }
 
 /// Sets the values of `out` to `values` and every derivative part to zero.
@@ -67,31 +110,29 @@ impl Duals {
             decl.states.len(),
             decl.outputs.len(),
         );
+        let mut exact = Arrays::new(false, [nx, ny]);
+        let [states, outputs] = exact.all_mut();
+        for (e, s) in states.iter_mut().zip(decl.states) {
+            *e = s.initial.is_exact();
+        }
+        for (e, o) in outputs.iter_mut().zip(decl.outputs) {
+            *e = o.initial.is_exact();
+        }
         Duals {
-            p: duals(np),
-            u: duals(nu),
-            x: duals(nx),
-            dx: duals(nx),
-            y: duals(ny),
-            y_known: duals(ny),
-            exact_states: decl.states.iter().map(|s| s.initial.is_exact()).collect(),
-            exact_outputs: decl.outputs.iter().map(|o| o.initial.is_exact()).collect(),
+            first: Arrays::new(Dual64::from(0.0), [np, nu, nx, nx, ny, ny]),
+            second: Arrays::new(Dual2_64::from(0.0), [np, nu, nx, ny]),
+            exact,
             initializing: false,
-            p2: duals(np),
-            u2: duals(nu),
-            x2: duals(nx),
-            y2: duals(ny),
-            state_second: vec![0.0; nx],
-            output_first: vec![0.0; ny],
-            output_second: vec![0.0; ny],
+            results: Arrays::new(0.0, [nx, ny, ny]),
         }
     }
 
     /// Starts a direction at the point (p, u, x) of a running FMU, every component zero.
     pub fn at(&mut self, p: &[f64], u: &[f64], x: &[f64]) {
-        constants(&mut self.p, p);
-        constants(&mut self.u, u);
-        constants(&mut self.x, x);
+        let [dp, du, dx, ..] = self.first.all_mut();
+        constants(dp, p);
+        constants(du, u);
+        constants(dx, x);
         self.initializing = false;
     }
 
@@ -99,15 +140,16 @@ impl Duals {
     /// and the calculated states of `x` follow from the knowns.
     pub fn at_initialization(&mut self, p: &[f64], u: &[f64], x: &[f64], y: &[f64]) {
         self.at(p, u, x);
-        constants(&mut self.y_known, y);
+        let [.., y_known] = self.first.all_mut();
+        constants(y_known, y);
         self.initializing = true;
     }
 
     /// Whether `slot` is a known at the current point.
     pub fn is_known(&self, slot: Slot) -> bool {
         let exact = match slot {
-            Slot::State(i) => self.exact_states[i],
-            Slot::Output(i) => self.exact_outputs[i],
+            Slot::State(i) => self.exact.get(STATES)[i],
+            Slot::Output(i) => self.exact.get(OUTPUTS)[i],
             Slot::Parameter(_) | Slot::Input(_) => true,
             Slot::Derivative(_) => false,
         };
@@ -125,11 +167,12 @@ impl Duals {
         if !self.is_known(known) {
             return false;
         }
+        let [p, u, x, _, _, y_known] = self.first.all_mut();
         let component = match known {
-            Slot::Parameter(i) => &mut self.p[i],
-            Slot::Input(i) => &mut self.u[i],
-            Slot::State(i) => &mut self.x[i],
-            Slot::Output(i) => &mut self.y_known[i],
+            Slot::Parameter(i) => &mut p[i],
+            Slot::Input(i) => &mut u[i],
+            Slot::State(i) => &mut x[i],
+            Slot::Output(i) => &mut y_known[i],
             Slot::Derivative(_) => return false,
         };
         component.eps += amount;
@@ -139,24 +182,26 @@ impl Duals {
     /// Evaluates the equations in the seeded direction (before initialization ends, the
     /// calculated states first).
     pub fn evaluate<M: Model>(&mut self) {
+        let [p, u, x, dx, y, y_known] = self.first.all_mut();
         if self.initializing {
-            M::initial_states(&self.p, &self.u, &self.y_known, &mut self.x);
+            M::initial_states(p, u, y_known, x);
         }
-        M::derivatives(&self.p, &self.u, &self.x, &mut self.dx);
-        M::outputs(&self.p, &self.u, &self.x, &mut self.y);
+        M::derivatives(p, u, x, dx);
+        M::outputs(p, u, x, y);
     }
 
     /// The directional derivative of a variable after [`Duals::evaluate`]: of a state
     /// derivative, an output or a calculated state, computed; of a known, its own seed (a
     /// state exposed as an output changes exactly as it is pushed).
     pub fn tangent(&self, slot: Slot) -> f64 {
+        let f = &self.first;
         match slot {
-            Slot::Parameter(i) => self.p[i].eps,
-            Slot::Input(i) => self.u[i].eps,
-            Slot::State(i) => self.x[i].eps,
-            Slot::Derivative(i) => self.dx[i].eps,
-            Slot::Output(i) if self.is_known(slot) => self.y_known[i].eps,
-            Slot::Output(i) => self.y[i].eps,
+            Slot::Parameter(i) => f.get(P)[i].eps,
+            Slot::Input(i) => f.get(U)[i].eps,
+            Slot::State(i) => f.get(X)[i].eps,
+            Slot::Derivative(i) => f.get(DX)[i].eps,
+            Slot::Output(i) if self.is_known(slot) => f.get(Y_KNOWN)[i].eps,
+            Slot::Output(i) => f.get(Y)[i].eps,
         }
     }
 
@@ -174,28 +219,31 @@ impl Duals {
     ) {
         // x'' = d/dt f(x(t), u(t)) = f_x x' + f_u u': one tangent of f.
         self.at(p, u, x);
+        let [p1, u1, x1, dx1, ..] = self.first.all_mut();
         for (i, &rate) in du.iter().enumerate() {
-            self.u[i].eps = rate;
+            u1[i].eps = rate;
         }
         for (i, &rate) in dx.iter().enumerate() {
-            self.x[i].eps = rate;
+            x1[i].eps = rate;
         }
-        M::derivatives(&self.p, &self.u, &self.x, &mut self.dx);
-        for (out, d) in self.state_second.iter_mut().zip(&self.dx) {
+        M::derivatives(p1, u1, x1, dx1);
+        let [state_second, output_first, output_second] = self.results.all_mut();
+        for (out, d) in state_second.iter_mut().zip(dx1.iter()) {
             *out = d.eps;
         }
         // y', y'': second-order Taylor arithmetic of y along (x(t), u(t)).
-        constants(&mut self.p2, p);
-        for (i, out) in self.u2.iter_mut().enumerate() {
+        let [p2, u2, x2, y2] = self.second.all_mut();
+        constants(p2, p);
+        for (i, out) in u2.iter_mut().enumerate() {
             *out = Dual2_64::new(u[i], du[i], ddu[i]);
         }
-        for (i, out) in self.x2.iter_mut().enumerate() {
-            *out = Dual2_64::new(x[i], dx[i], self.state_second[i]);
+        for (i, out) in x2.iter_mut().enumerate() {
+            *out = Dual2_64::new(x[i], dx[i], state_second[i]);
         }
-        M::outputs(&self.p2, &self.u2, &self.x2, &mut self.y2);
-        for (i, y) in self.y2.iter().enumerate() {
-            self.output_first[i] = y.v1;
-            self.output_second[i] = y.v2;
+        M::outputs(p2, u2, x2, y2);
+        for (i, y) in y2.iter().enumerate() {
+            output_first[i] = y.v1;
+            output_second[i] = y.v2;
         }
     }
 
@@ -204,9 +252,9 @@ impl Duals {
     pub fn time_derivative(&self, slot: Slot, order: usize, state_first: &[f64]) -> Option<f64> {
         match (slot, order) {
             (Slot::State(i), 1) => Some(state_first[i]),
-            (Slot::State(i), 2) => Some(self.state_second[i]),
-            (Slot::Output(i), 1) => Some(self.output_first[i]),
-            (Slot::Output(i), 2) => Some(self.output_second[i]),
+            (Slot::State(i), 2) => Some(self.results.get(STATE_SECOND)[i]),
+            (Slot::Output(i), 1) => Some(self.results.get(OUTPUT_FIRST)[i]),
+            (Slot::Output(i), 2) => Some(self.results.get(OUTPUT_SECOND)[i]),
             _ => None,
         }
     }
@@ -295,6 +343,18 @@ mod tests {
         DrivenPendulum::derivatives(p, u, x, &mut dx);
         DrivenPendulum::outputs(p, u, x, &mut y);
         (dx, y)
+    }
+
+    #[test]
+    fn arrays_are_consecutive_disjoint_slices_of_their_lengths() {
+        let mut arrays = Arrays::new(0, [2, 0, 3]);
+        let [a, b, c] = arrays.all_mut();
+        assert_eq!((a.len(), b.len(), c.len()), (2, 0, 3));
+        a.fill(1);
+        c.fill(3);
+        assert_eq!(arrays.data, [1, 1, 3, 3, 3]);
+        assert_eq!(arrays.get(2), [3, 3, 3]);
+        assert!(arrays.get(1).is_empty());
     }
 
     #[test]
