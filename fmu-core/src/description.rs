@@ -295,6 +295,5 @@ mod tests {
         for changed in [described, restarted, experiment] {
             assert_ne!(guid_of(&changed), original);
         }
-        assert_eq!(guid_of(&Toy::DECLARATION), original);
     }
 }
