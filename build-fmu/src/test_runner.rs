@@ -66,6 +66,49 @@ pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
     Ok(python)
 }
 
+/// Headless Chromium for the documentation test: `$CHROMIUM`, or `chromium` on PATH, or, when
+/// neither runs and this runs as root (as CI does), Debian's `chromium` installed with apt-get.
+pub(crate) fn ensure_chromium() -> Result<(), String> {
+    let runs = |program: &str| {
+        Command::new(program)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if let Ok(program) = std::env::var("CHROMIUM") {
+        return if runs(&program) {
+            Ok(())
+        } else {
+            Err(format!("$CHROMIUM={program} does not run"))
+        };
+    }
+    if runs("chromium") {
+        return Ok(());
+    }
+    let root = Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| o.stdout.starts_with(b"0\n"));
+    if !root {
+        return Err(
+            "the documentation test needs headless Chromium: install it \
+                    (`sudo apt-get install -y chromium`) or point $CHROMIUM at a Chromium binary"
+                .to_string(),
+        );
+    }
+    println!("installing chromium (apt-get) for the documentation test");
+    run_command(
+        Command::new("apt-get").args(["update", "-qq"]),
+        "apt-get update",
+    )?;
+    run_command(
+        Command::new("apt-get")
+            .env("DEBIAN_FRONTEND", "noninteractive")
+            .args(["install", "-y", "-qq", "chromium"]),
+        "apt-get install chromium",
+    )
+}
+
 /// What a pytest run does with the README's generated figures (`tests/support/readme_figures.py`):
 /// rewrite them, compare them (a full run), or neither (a selection of tests counts less).
 fn readme_figures_mode(pytest_args: &[String], update_readme: bool) -> Option<&'static str> {
@@ -80,6 +123,7 @@ fn readme_figures_mode(pytest_args: &[String], update_readme: bool) -> Option<&'
 
 pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
     let root = workspace_root();
+    ensure_chromium()?;
     run_command(
         cargo().args(["test", "--workspace", "--quiet"]),
         "cargo test --workspace",
@@ -118,7 +162,7 @@ pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
     }
     run_command(&mut pytest, "pytest tests")?;
     // A bounded fuzzing run of every target; its figures join those pytest wrote.
-    let reports = crate::fuzz::run(&[])?;
+    let reports = crate::fuzz::run(crate::fuzz::DEFAULT_SECONDS, crate::fuzz::TARGETS)?;
     let figures = target_dir().join("robustness-figures.md");
     let mut text = std::fs::read_to_string(&figures).unwrap_or_default();
     text.push_str(&crate::fuzz::figures_line(&reports));

@@ -1,4 +1,4 @@
-//! Rotational–prismatic manipulator in a vertical plane (seed Problem 4).
+//! Rotational–prismatic manipulator in a vertical plane (NTNU TTK4130 exercise 10, Problem 4).
 //!
 //! Arm 1 rotates about a fixed joint, angle `q1` from the base x axis, its centre of mass at
 //! distance `l1` from the joint; arm 2 slides along arm 1, its centre of mass at distance `q2`
@@ -51,7 +51,7 @@ fmu_core::declare_model! {
             summary: "Arm 1 rotates in a vertical plane about a fixed joint, angle q1 from the base x axis, its centre of \
                       mass at distance l1 from the joint. Arm 2 slides along arm 1, its centre of mass at distance q2 from \
                       the joint. Gravity acts along -y of the base frame. tau1 is the joint torque, tau2 the force along \
-                      arm 2 (seed Problem 4). Arm 2 has no end stop: without a force tau2 that holds it, it slides off \
+                      arm 2 (NTNU TTK4130 exercise 10, Problem 4). Arm 2 has no end stop: without a force tau2 that holds it, it slides off \
                       along arm 1 as gravity and the centrifugal force pull it.",
             equations: "Lagrangian form M(q) q'' + C(q, q') q' + g(q) = tau, q = (q1, q2), tau = (tau1, tau2):\n\
                         \n\
@@ -160,17 +160,17 @@ mod tests {
     }
 
     #[test]
-    fn christoffel_coriolis_matrix_equals_the_seeds_matrix_of_problem_4d() {
+    fn christoffel_coriolis_matrix_equals_the_exercises_matrix_of_problem_4d() {
         let p = Parameters::START;
         let m2 = p.m2;
         for x in random_states() {
             let at = lagrangian::configuration::<Manipulator, f64, COORDINATES>(&p, &x);
             let coriolis = at.coriolis_matrix(&Vector2::new(x.dq1, x.dq2));
             let States { q2, dq1, dq2, .. } = x;
-            let seed = Matrix2::new(m2 * q2 * dq2, m2 * q2 * dq1, -m2 * q2 * dq1, 0.0);
+            let expected = Matrix2::new(m2 * q2 * dq2, m2 * q2 * dq1, -m2 * q2 * dq1, 0.0);
             assert!(
-                (coriolis - seed).norm() <= 1e-13 * (1.0 + seed.norm()),
-                "at {x:?}: C = {coriolis}, seed {seed}"
+                (coriolis - expected).norm() <= 1e-13 * (1.0 + expected.norm()),
+                "at {x:?}: C = {coriolis}, Problem 4d: {expected}"
             );
         }
     }
@@ -179,7 +179,7 @@ mod tests {
     const U: Inputs<f64> = Inputs { tau1: 0.8, tau2: -0.3 };
 
     #[test]
-    fn accelerations_satisfy_the_seeds_equations_of_motion() {
+    fn accelerations_satisfy_the_exercises_equations_of_motion() {
         let p = Parameters::START;
         let Parameters { m1, m2, l1, Izz1: izz1, Izz2: izz2, g } = p;
         let States { q1, q2, dq1, dq2 } = X;

@@ -96,21 +96,10 @@ mod tests {
     fn the_equations_panic_only_on_request() {
         let (p, x) = (Parameters::START, States { x: 1.0 });
         let mut dx = States::default();
-        PanicProbe::derivatives(
-            &p,
-            &Inputs {
-                u: 2.0,
-                panic_in: 0.0,
-            },
-            &x,
-            &mut dx,
-        );
+        PanicProbe::derivatives(&p, &Inputs { u: 2.0, panic_in: 0.0 }, &x, &mut dx);
         assert_eq!(dx.x, 1.0);
         let panicked = std::panic::catch_unwind(|| {
-            let u = Inputs {
-                u: 2.0,
-                panic_in: PANIC_IN_DERIVATIVES,
-            };
+            let u = Inputs { u: 2.0, panic_in: PANIC_IN_DERIVATIVES };
             PanicProbe::derivatives(&p, &u, &x, &mut States::default())
         });
         assert!(panicked.is_err());
