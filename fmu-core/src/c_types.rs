@@ -13,6 +13,13 @@ pub type fmi2Boolean = c_int;
 pub type fmi2Char = c_char;
 pub type fmi2String = *const c_char;
 pub type fmi2Byte = c_char;
+/// `size_t` of the C headers, spelled as they spell it so that the table of functions
+/// ([`crate::fmi2_api`]) names every argument type by its C name.
+pub type size_t = usize;
+/// `fmi2Type` (a C enum: `fmi2ModelExchange`, `fmi2CoSimulation`).
+pub type fmi2Type = c_int;
+/// `fmi2StatusKind` (a C enum).
+pub type fmi2StatusKind = c_int;
 
 pub const FMI2_TRUE: fmi2Boolean = 1;
 pub const FMI2_FALSE: fmi2Boolean = 0;
@@ -45,14 +52,14 @@ impl Status {
 }
 
 /// `fmi2Type`.
-pub const FMI2_MODEL_EXCHANGE: c_int = 0;
-pub const FMI2_CO_SIMULATION: c_int = 1;
+pub const FMI2_MODEL_EXCHANGE: fmi2Type = 0;
+pub const FMI2_CO_SIMULATION: fmi2Type = 1;
 
 /// `fmi2StatusKind`.
-pub const FMI2_DO_STEP_STATUS: c_int = 0;
-pub const FMI2_PENDING_STATUS: c_int = 1;
-pub const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
-pub const FMI2_TERMINATED: c_int = 3;
+pub const FMI2_DO_STEP_STATUS: fmi2StatusKind = 0;
+pub const FMI2_PENDING_STATUS: fmi2StatusKind = 1;
+pub const FMI2_LAST_SUCCESSFUL_TIME: fmi2StatusKind = 2;
+pub const FMI2_TERMINATED: fmi2StatusKind = 3;
 
 /// The host's logger function: the message is a printf format, arguments may follow.
 pub type VariadicLogger = unsafe extern "C" fn(

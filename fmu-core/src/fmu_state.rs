@@ -18,13 +18,12 @@
 //! |          |       | real as an f64, each code as a u32                               |
 //!
 //! What the payload holds is decided in one place, the instance's list of fields
-//! (`Instance::fmu_state_fields`); this module knows no instance. Every malformed buffer
+//! (`Instance::fmu_state_fields`); this module knows no instance, and no pointer: what a host
+//! holds is a marked buffer of these bytes (`ffi::FmuState`, [`crate::marking`]). Every malformed buffer
 //! (another model's, truncated, oversized, garbage, another version, a value out of range) is
 //! refused with a reason before anything is written into an instance.
 
 use sha2::{Digest, Sha256};
-
-use crate::c_types::fmi2FMUstate;
 
 /// The first bytes of every FMU state of this runtime.
 pub const MAGIC: [u8; 8] = *b"FMURS\0ST";
@@ -369,57 +368,6 @@ pub fn payload<'a>(
     Ok(payload)
 }
 
-/// Marks an FMU state handed out to a host, so that a NULL or foreign pointer is refused
-/// (as far as reading its first word is possible) instead of used.
-const STATE_MAGIC: u64 = 0x464d_5552_5353_5441;
-const FREED: u64 = 0xdead_dead_dead_dead;
-
-/// What an `fmi2FMUstate` points to.
-#[repr(C)]
-pub struct FmuState {
-    magic: u64,
-    /// The state in the serialized layout above.
-    pub bytes: Vec<u8>,
-}
-
-impl FmuState {
-    pub fn new() -> Box<FmuState> {
-        Box::new(FmuState {
-            magic: STATE_MAGIC,
-            bytes: Vec::new(),
-        })
-    }
-
-    pub fn into_raw(state: Box<FmuState>) -> fmi2FMUstate {
-        Box::into_raw(state).cast()
-    }
-
-    /// The FMU state behind a host's pointer, `None` for NULL or a pointer that does not
-    /// carry this runtime's mark.
-    ///
-    /// # Safety
-    /// `pointer` is NULL, or points to at least 8 readable bytes; when those carry the mark,
-    /// it is a live pointer from [`FmuState::into_raw`].
-    pub unsafe fn from_raw<'a>(pointer: fmi2FMUstate) -> Option<&'a mut FmuState> {
-        if pointer.is_null() {
-            return None;
-        }
-        // A foreign pointer need not be aligned: read the mark byte-wise first.
-        let mark = std::ptr::read_unaligned(pointer as *const u64);
-        (mark == STATE_MAGIC).then(|| &mut *(pointer as *mut FmuState))
-    }
-
-    /// Frees an FMU state from [`FmuState::into_raw`], erasing its mark first so that a
-    /// pointer kept by mistake is less likely to be taken for a live one.
-    ///
-    /// # Safety
-    /// `state` came from [`FmuState::from_raw`] and is not used again.
-    pub unsafe fn free(state: &mut FmuState) {
-        state.magic = FREED;
-        drop(Box::from_raw(state as *mut FmuState));
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -567,18 +515,5 @@ mod tests {
             "time at payload byte 8 is NaN",
         );
         refused(&with_payload(|p| p[16] = 7), "stop time is 7");
-    }
-
-    #[test]
-    fn only_pointers_carrying_the_mark_are_taken_for_fmu_states() {
-        unsafe {
-            assert!(FmuState::from_raw(std::ptr::null_mut()).is_none());
-            let mut foreign = [0u64; 4];
-            assert!(FmuState::from_raw(foreign.as_mut_ptr().cast()).is_none());
-            let raw = FmuState::into_raw(FmuState::new());
-            let state = FmuState::from_raw(raw).expect("a live FMU state");
-            state.bytes.extend_from_slice(b"abc");
-            FmuState::free(state);
-        }
     }
 }

@@ -14,6 +14,7 @@ use std::marker::PhantomData;
 use std::path::PathBuf;
 
 use crate::c_types::Status;
+use crate::call_sequence::{InstanceState, Interface};
 use crate::declaration::{ModelDeclaration, Slot};
 use crate::derivatives::{Duals, InputPolynomials};
 use crate::logging::{Category, Logger};
@@ -23,7 +24,6 @@ use crate::solver::settings::{
     SOLVER_VALUE_REFERENCE,
 };
 use crate::solver::{Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
-use crate::states::{InstanceState, Interface};
 
 /// A failed call: the status to return and the one line that says why.
 #[derive(Debug, Clone, PartialEq)]

@@ -10,17 +10,19 @@
 //! It is not a host: it does not load FMUs, and not a packager: `build-fmu` zips the files.
 
 pub mod c_types;
+pub mod call_sequence;
 pub mod declaration;
 pub mod derivatives;
 pub mod ffi;
+pub mod fmi2_api;
 pub mod fmu_state;
 pub mod instance;
 pub mod lagrangian;
 pub mod logging;
+pub mod marking;
 pub mod model;
 pub mod resource_location;
 pub mod solver;
-pub mod states;
 pub mod structure;
 #[cfg(test)]
 mod test_model;

@@ -3,7 +3,7 @@
 
 use std::ffi::CString;
 
-use crate::c_types::{fmi2CallbackLogger, fmi2ComponentEnvironment, Status};
+use crate::c_types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String, Status};
 
 /// `<LogCategories>`: name and description, in the order of the XML.
 pub const CATEGORIES: [(&str, &str); 7] = [
@@ -126,23 +126,53 @@ impl Logger {
     }
 
     fn send(&self, status: Status, category: Category, message: &str) {
-        let Some(callback) = self.callback else {
-            return;
-        };
-        let text = escape(message);
-        let category = CString::new(category.name()).unwrap_or_default();
-        // SAFETY: the host promised a logger with this signature; every pointer we pass is a
-        // valid NUL-terminated string that lives until the call returns.
+        // SAFETY: the instance name is a NUL-terminated string this logger owns.
         unsafe {
-            callback(
+            send(
+                self.callback,
                 self.environment,
                 self.instance_name.as_ptr(),
-                status as i32,
-                category.as_ptr(),
-                text.as_ptr(),
+                status,
+                category,
+                message,
             )
         }
     }
+
+    /// The host's callback, its `componentEnvironment` and the instance name (valid as long
+    /// as this logger lives), for the header of a marked pointer.
+    pub fn raw_parts(&self) -> (fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String) {
+        (self.callback, self.environment, self.instance_name.as_ptr())
+    }
+}
+
+/// Sends one message to a host's logger, escaped, under a declared category.
+///
+/// # Safety
+/// `instance_name` is NULL or a NUL-terminated string that lives during the call; the
+/// callback is the host's logger with the signature of `fmi2CallbackLogger`.
+pub unsafe fn send(
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: fmi2String,
+    status: Status,
+    category: Category,
+    message: &str,
+) {
+    let Some(callback) = callback else {
+        return;
+    };
+    let text = escape(message);
+    let category = CString::new(category.name()).unwrap_or_default();
+    // SAFETY: the host promised a logger with this signature; every pointer we pass is a
+    // valid NUL-terminated string that lives until the call returns.
+    callback(
+        environment,
+        instance_name,
+        status as i32,
+        category.as_ptr(),
+        text.as_ptr(),
+    )
 }
 
 #[cfg(test)]

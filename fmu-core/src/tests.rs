@@ -554,6 +554,9 @@ fn instances_are_independent() {
     }
 }
 
+// The test binary exports the oscillator's entry points, as a model crate does.
+crate::export_fmi2!(Oscillator);
+
 #[test]
 fn debug_logging_filters_by_declared_category() {
     let host = Host::new();
@@ -564,7 +567,8 @@ fn debug_logging_filters_by_declared_category() {
             ffi::set_debug_logging::<Oscillator>(c, 1, 1, categories.as_ptr()),
             0
         );
-        ffi::do_step::<Oscillator>(c, 0.0, 0.1, 1);
+        // Through the exported entry point, which logs the call with its arguments.
+        fmi2_entry_points::fmi2DoStep(c, 0.0, 0.1, 1);
         let unknown = [c"logNoSuchThing".as_ptr()];
         assert_eq!(
             ffi::set_debug_logging::<Oscillator>(c, 1, 1, unknown.as_ptr()),
@@ -575,7 +579,9 @@ fn debug_logging_filters_by_declared_category() {
     let log = host.log.lock().unwrap();
     assert!(log
         .iter()
-        .any(|m| m.2 == "logFmiCall" && m.3 == "fmi2DoStep"));
+        .any(|m| m.2 == "logFmiCall"
+            && m.3.starts_with("fmi2DoStep(c = 0x")
+            && m.3.ends_with(", currentCommunicationPoint = 0.0, communicationStepSize = 0.1, noSetFMUStatePriorToCurrentPoint = 1)")));
     assert!(
         !log.iter().any(|m| m.2 == "logEvents"),
         "logEvents stays off"
@@ -724,5 +730,115 @@ mod xml {
             crate::xml::guid_of_document(&a),
             crate::xml::guid_of_document(&b)
         );
+    }
+}
+
+/// Issue 12, finding 3, within one binary: the functions of one model given an instance or
+/// an FMU state of another refuse it with fmi2Error, never use it.
+mod another_models_pointers {
+    use super::*;
+    use crate::test_model::Toy;
+
+    fn toy(host: &Host) -> fmi2Component {
+        let c = host.instantiate::<Toy>(&crate::xml::guid::<Toy>());
+        assert!(!c.is_null());
+        c
+    }
+
+    #[test]
+    fn an_instance_of_another_model_is_refused_with_a_line_to_its_own_logger() {
+        let host = Host::new();
+        let oscillator = initialized(&host);
+        let other = Host::new();
+        let c = toy(&other);
+        let mut out = [0.0];
+        unsafe {
+            assert_eq!(
+                ffi::do_step::<Oscillator>(c, 0.0, 0.1, FMI2_TRUE),
+                Status::Error as i32
+            );
+            assert_eq!(
+                ffi::get_real::<Oscillator>(c, [0u32].as_ptr(), 1, out.as_mut_ptr()),
+                Status::Error as i32
+            );
+            // Freeing it with the other model's function does not free it.
+            ffi::free_instance::<Oscillator>(c);
+        }
+        let lines = other.messages();
+        assert_eq!(lines.len(), 3, "{lines:?}");
+        assert!(
+            lines[0].starts_with("fmi2DoStep: the component is 0x")
+                && lines[0].contains("which is an instance of the model Toy, not of Oscillator"),
+            "{}",
+            lines[0]
+        );
+        assert!(lines[2].starts_with("fmi2FreeInstance: "));
+        let instance_names: Vec<String> = other
+            .log
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|m| m.1.clone())
+            .collect();
+        assert!(instance_names.iter().all(|n| n == "osc1"));
+        // The Toy instance is untouched: still instantiated, and freed by its own model.
+        unsafe {
+            assert_eq!(ffi::enter_initialization_mode::<Toy>(c), 0);
+            ffi::free_instance::<Toy>(c);
+            ffi::free_instance::<Oscillator>(oscillator);
+        }
+        assert!(host.messages().is_empty(), "{:?}", host.messages());
+    }
+
+    #[test]
+    fn an_fmu_state_of_another_model_is_refused_and_changes_nothing() {
+        let host = Host::new();
+        let oscillator = initialized(&host);
+        let c = toy(&host);
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        unsafe {
+            assert_eq!(ffi::get_fmu_state::<Toy>(c, &mut state), 0);
+            assert_eq!(
+                ffi::set_fmu_state::<Oscillator>(oscillator, state),
+                Status::Error as i32
+            );
+            let message = host.messages().pop().unwrap();
+            assert!(
+                message.contains("which is an FMU state of the model Toy, not of Oscillator"),
+                "{message}"
+            );
+            // An instance where an FMU state belongs.
+            ffi::reset::<Oscillator>(oscillator);
+            assert_eq!(
+                ffi::set_fmu_state::<Oscillator>(oscillator, oscillator),
+                Status::Error as i32
+            );
+            let message = host.messages().pop().unwrap();
+            assert!(
+                message.contains("which is an instance of this FMU, not an FMU state"),
+                "{message}"
+            );
+            ffi::reset::<Oscillator>(oscillator);
+            assert_eq!(
+                ffi::free_fmu_state::<Oscillator>(oscillator, &mut state),
+                Status::Error as i32
+            );
+            assert!(!state.is_null(), "another model's FMU state was freed");
+            // The state itself where the address of the variable holding it belongs.
+            assert_eq!(
+                ffi::free_fmu_state::<Toy>(c, state.cast()),
+                Status::Error as i32
+            );
+            let message = host.messages().pop().unwrap();
+            assert!(
+                message.contains("not the address of a variable"),
+                "{message}"
+            );
+            ffi::reset::<Toy>(c);
+            assert_eq!(ffi::free_fmu_state::<Toy>(c, &mut state), 0);
+            assert!(state.is_null());
+            ffi::free_instance::<Toy>(c);
+            ffi::free_instance::<Oscillator>(oscillator);
+        }
     }
 }

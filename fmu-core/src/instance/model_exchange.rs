@@ -4,8 +4,8 @@
 
 use super::{FmiError, FmiResult, Instance};
 use crate::c_types::{fmi2EventInfo, Status, FMI2_FALSE};
+use crate::call_sequence::InstanceState;
 use crate::model::Model;
-use crate::states::InstanceState;
 
 impl<M: Model> Instance<M> {
     /// `nx` of a state vector passed by the host must be the number of states.

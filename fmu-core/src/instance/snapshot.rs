@@ -3,11 +3,11 @@
 
 use super::{FmiError, FmiResult, Instance};
 use crate::c_types::{Status, FMI2_CO_SIMULATION, FMI2_MODEL_EXCHANGE};
+use crate::call_sequence::{InstanceState, Interface};
 use crate::fmu_state::{self, Fields, Measure, Reader};
 use crate::model::Model;
 use crate::solver::settings::check_fixed_step;
 use crate::solver::Method;
-use crate::states::{InstanceState, Interface};
 
 impl<M: Model> Instance<M> {
     /// Everything that determines the instance's future, in the order of the payload: the

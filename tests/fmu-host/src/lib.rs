@@ -12,122 +12,28 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::{Cell, RefCell};
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_void, CStr, CString};
 use std::time::Instant;
 
 use fmu_core::c_types::*;
 use fmu_core::solver::settings::{Method, SOLVER_VALUE_REFERENCE};
 use fmu_core::Model;
 
-/// The entry points a test calls, as function pointers.
-#[derive(Clone, Copy)]
-pub struct Fmi2 {
-    pub instantiate: unsafe extern "C" fn(
-        fmi2String,
-        c_int,
-        fmi2String,
-        fmi2String,
-        *const fmi2CallbackFunctions,
-        fmi2Boolean,
-        fmi2Boolean,
-    ) -> fmi2Component,
-    pub free_instance: unsafe extern "C" fn(fmi2Component),
-    pub set_debug_logging:
-        unsafe extern "C" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> fmi2Status,
-    pub setup_experiment:
-        unsafe extern "C" fn(fmi2Component, fmi2Boolean, f64, f64, fmi2Boolean, f64) -> fmi2Status,
-    pub enter_initialization_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub exit_initialization_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub terminate: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub reset: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub get_real: unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> fmi2Status,
-    pub set_real: unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> fmi2Status,
-    pub get_integer:
-        unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut fmi2Integer) -> fmi2Status,
-    pub set_integer:
-        unsafe extern "C" fn(fmi2Component, *const u32, usize, *const fmi2Integer) -> fmi2Status,
-    pub do_step: unsafe extern "C" fn(fmi2Component, f64, f64, fmi2Boolean) -> fmi2Status,
-    pub get_real_status: unsafe extern "C" fn(fmi2Component, c_int, *mut f64) -> fmi2Status,
-}
+/// The 44 entry points of one FMU as function pointers, generated from fmu-core's table of
+/// the FMI 2.0 functions ([`fmu_core::fmi2_api`]).
+pub use fmu_core::fmi2_api::Functions as Fmi2;
 
 /// The [`Fmi2`] entry points of the one model linked into this binary (its rlib defines the
 /// `fmi2*` symbols; name the crate somewhere, e.g. for its declaration, so that it is linked).
 #[macro_export]
 macro_rules! linked_fmi2 {
-    () => {{
-        use $crate::__c_types::*;
-        extern "C" {
-            fn fmi2Instantiate(
-                name: fmi2String,
-                kind: std::ffi::c_int,
-                guid: fmi2String,
-                resources: fmi2String,
-                functions: *const fmi2CallbackFunctions,
-                visible: fmi2Boolean,
-                logging_on: fmi2Boolean,
-            ) -> fmi2Component;
-            fn fmi2FreeInstance(c: fmi2Component);
-            fn fmi2SetDebugLogging(
-                c: fmi2Component,
-                on: fmi2Boolean,
-                n: usize,
-                categories: *const fmi2String,
-            ) -> fmi2Status;
-            fn fmi2SetupExperiment(
-                c: fmi2Component,
-                tolerance_defined: fmi2Boolean,
-                tolerance: f64,
-                start: f64,
-                stop_defined: fmi2Boolean,
-                stop: f64,
-            ) -> fmi2Status;
-            fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status;
-            fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status;
-            fn fmi2Terminate(c: fmi2Component) -> fmi2Status;
-            fn fmi2Reset(c: fmi2Component) -> fmi2Status;
-            fn fmi2GetReal(c: fmi2Component, vr: *const u32, n: usize, v: *mut f64) -> fmi2Status;
-            fn fmi2SetReal(c: fmi2Component, vr: *const u32, n: usize, v: *const f64)
-                -> fmi2Status;
-            fn fmi2GetInteger(
-                c: fmi2Component,
-                vr: *const u32,
-                n: usize,
-                v: *mut fmi2Integer,
-            ) -> fmi2Status;
-            fn fmi2SetInteger(
-                c: fmi2Component,
-                vr: *const u32,
-                n: usize,
-                v: *const fmi2Integer,
-            ) -> fmi2Status;
-            fn fmi2DoStep(c: fmi2Component, t: f64, h: f64, no_prior: fmi2Boolean) -> fmi2Status;
-            fn fmi2GetRealStatus(
-                c: fmi2Component,
-                kind: std::ffi::c_int,
-                v: *mut f64,
-            ) -> fmi2Status;
-        }
-        $crate::Fmi2 {
-            instantiate: fmi2Instantiate,
-            free_instance: fmi2FreeInstance,
-            set_debug_logging: fmi2SetDebugLogging,
-            setup_experiment: fmi2SetupExperiment,
-            enter_initialization_mode: fmi2EnterInitializationMode,
-            exit_initialization_mode: fmi2ExitInitializationMode,
-            terminate: fmi2Terminate,
-            reset: fmi2Reset,
-            get_real: fmi2GetReal,
-            set_real: fmi2SetReal,
-            get_integer: fmi2GetInteger,
-            set_integer: fmi2SetInteger,
-            do_step: fmi2DoStep,
-            get_real_status: fmi2GetRealStatus,
-        }
-    }};
+    () => {
+        $crate::__fmu_core::linked_fmi2!()
+    };
 }
 
 #[doc(hidden)]
-pub use fmu_core::c_types as __c_types;
+pub use fmu_core as __fmu_core;
 
 /// The test `do_step_allocates_nothing_with_any_solver` of one model, for its
 /// `tests/no_allocation.rs`: `fmu_host::no_allocation_test!(my_model::MyModel);`.

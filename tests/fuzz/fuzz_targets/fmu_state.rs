@@ -4,9 +4,8 @@
 //! instance is then stepped and read. No input may panic or crash.
 #![no_main]
 
-use double_inverted_pendulum::DoubleInvertedPendulum as Model;
 use fmu_core::c_types::*;
-use fmu_core::ffi;
+use fmu_fuzz::Fuzzed as Model;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -32,8 +31,9 @@ fuzz_target!(|data: &[u8]| {
         FMI2_MODEL_EXCHANGE
     };
     let callbacks = fmu_fuzz::quiet_callbacks();
+    let f = fmu_fuzz::fmi2();
     unsafe {
-        let c = ffi::instantiate::<Model>(
+        let c = (f.instantiate)(
             c"fuzz".as_ptr(),
             fmu_type,
             guid.as_ptr(),
@@ -44,20 +44,20 @@ fuzz_target!(|data: &[u8]| {
         );
         assert!(!c.is_null());
         if mode & 4 != 0 {
-            ffi::setup_experiment::<Model>(c, 0, 0.0, 0.0, 0, 0.0);
-            ffi::enter_initialization_mode::<Model>(c);
-            ffi::exit_initialization_mode::<Model>(c);
+            (f.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0);
+            (f.enter_initialization_mode)(c);
+            (f.exit_initialization_mode)(c);
         }
         let mut state: fmi2FMUstate = std::ptr::null_mut();
         let status =
-            ffi::deserialize_fmu_state::<Model>(c, bytes.as_ptr().cast(), bytes.len(), &mut state);
+            (f.deserialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state);
         if status == Status::Ok as i32 {
-            ffi::set_fmu_state::<Model>(c, state);
+            (f.set_fmu_state)(c, state);
             let mut values = [0.0; 3];
-            ffi::get_real::<Model>(c, [20u32, 21, 40].as_ptr(), 3, values.as_mut_ptr());
-            ffi::do_step::<Model>(c, 0.0, 0.01, 1);
-            ffi::free_fmu_state::<Model>(c, &mut state);
+            (f.get_real)(c, [20u32, 21, 40].as_ptr(), 3, values.as_mut_ptr());
+            (f.do_step)(c, 0.0, 0.01, 1);
+            (f.free_fmu_state)(c, &mut state);
         }
-        ffi::free_instance::<Model>(c);
+        (f.free_instance)(c);
     }
 });

@@ -5,9 +5,9 @@
 
 use std::ffi::CString;
 
-use double_inverted_pendulum::DoubleInvertedPendulum as Model;
 use fmu_core::c_types::*;
-use fmu_core::{ffi, resource_location};
+use fmu_core::resource_location;
+use fmu_fuzz::Fuzzed as Model;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -28,8 +28,9 @@ fuzz_target!(|data: &[u8]| {
     let name = pieces.next().unwrap_or_else(|| c"fuzz".to_owned());
     let guid = fmu_fuzz::guid::<Model>();
     let callbacks = fmu_fuzz::quiet_callbacks();
+    let f = fmu_fuzz::fmi2();
     let c = unsafe {
-        ffi::instantiate::<Model>(
+        (f.instantiate)(
             name.as_ptr(),
             FMI2_CO_SIMULATION,
             guid.as_ptr(),
@@ -40,6 +41,6 @@ fuzz_target!(|data: &[u8]| {
         )
     };
     if !c.is_null() {
-        unsafe { ffi::free_instance::<Model>(c) };
+        unsafe { (f.free_instance)(c) };
     }
 });

@@ -6,45 +6,9 @@
 
 use std::ffi::{c_char, CString};
 
-use double_inverted_pendulum::DoubleInvertedPendulum as Model;
 use fmu_core::c_types::*;
+use fmu_fuzz::Fuzzed as Model;
 use libfuzzer_sys::fuzz_target;
-
-extern "C" {
-    fn fmi2Instantiate(
-        name: fmi2String,
-        kind: i32,
-        guid: fmi2String,
-        resources: fmi2String,
-        functions: *const fmi2CallbackFunctions,
-        visible: fmi2Boolean,
-        logging_on: fmi2Boolean,
-    ) -> fmi2Component;
-    fn fmi2FreeInstance(c: fmi2Component);
-    fn fmi2SetDebugLogging(
-        c: fmi2Component,
-        on: fmi2Boolean,
-        n: usize,
-        categories: *const fmi2String,
-    ) -> fmi2Status;
-    fn fmi2SetString(
-        c: fmi2Component,
-        vr: *const u32,
-        n: usize,
-        values: *const fmi2String,
-    ) -> fmi2Status;
-    fn fmi2SetupExperiment(
-        c: fmi2Component,
-        td: fmi2Boolean,
-        tol: f64,
-        start: f64,
-        sd: fmi2Boolean,
-        stop: f64,
-    ) -> fmi2Status;
-    fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status;
-    fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status;
-    fn fmi2Reset(c: fmi2Component) -> fmi2Status;
-}
 
 fuzz_target!(|data: &[u8]| {
     let Some((&control, rest)) = data.split_first() else {
@@ -67,8 +31,9 @@ fuzz_target!(|data: &[u8]| {
     let n = pointers.len().min(vrs.len().max(1));
     let guid = fmu_fuzz::guid::<Model>();
     let callbacks = fmu_fuzz::quiet_callbacks();
+    let f = fmu_fuzz::fmi2();
     unsafe {
-        let c = fmi2Instantiate(
+        let c = (f.instantiate)(
             c"fuzz".as_ptr(),
             FMI2_CO_SIMULATION,
             guid.as_ptr(),
@@ -79,24 +44,24 @@ fuzz_target!(|data: &[u8]| {
         );
         assert!(!c.is_null());
         if control & 1 != 0 {
-            fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
-            fmi2EnterInitializationMode(c);
+            (f.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0);
+            (f.enter_initialization_mode)(c);
             if control & 2 != 0 {
-                fmi2ExitInitializationMode(c);
+                (f.exit_initialization_mode)(c);
             }
         }
-        fmi2SetDebugLogging(
+        (f.set_debug_logging)(
             c,
             (control >> 2 & 1) as i32,
             pointers.len(),
             pointers.as_ptr(),
         );
-        fmi2SetString(c, vrs.as_ptr(), n.min(vrs.len()), pointers.as_ptr());
+        (f.set_string)(c, vrs.as_ptr(), n.min(vrs.len()), pointers.as_ptr());
         assert_eq!(
-            fmi2Reset(c),
+            (f.reset)(c),
             0,
             "an instance must be resettable after any refused call"
         );
-        fmi2FreeInstance(c);
+        (f.free_instance)(c);
     }
 });

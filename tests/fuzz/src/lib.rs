@@ -1,10 +1,20 @@
-//! What every fuzz target of `fuzz/` shares: a host's callbacks and this binary's GUID.
+//! What every fuzz target of `tests/fuzz/` shares: the entry points of the model linked into
+//! the binary, a host's callbacks and the model's GUID.
 
 use std::ffi::CString;
 use std::sync::OnceLock;
 
 use fmu_core::c_types::*;
+use fmu_core::fmi2_api::Functions;
 use fmu_core::Model;
+
+/// The fuzzed model: its rlib defines the `fmi2*` symbols the targets call.
+pub use double_inverted_pendulum::DoubleInvertedPendulum as Fuzzed;
+
+/// The exported C functions of [`Fuzzed`], as a host calls them.
+pub fn fmi2() -> Functions {
+    fmu_core::linked_fmi2!()
+}
 
 unsafe extern "C" fn quiet(
     _: fmi2ComponentEnvironment,

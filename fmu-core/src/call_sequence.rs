@@ -89,71 +89,34 @@ impl InstanceState {
     }
 }
 
-/// Writes [`Function`], its list of all members and their C names from one table.
+/// Writes [`Function`], its list of all members and their C names from the table of
+/// [`crate::fmi2_api`], leaving out the functions that take no instance.
 macro_rules! functions {
-    ($($function:ident => $c_name:literal,)*) => {
+    (
+        without_instance { $($no_instance:tt)* }
+        $( $group:ident { $( $function:ident $c_name:ident $body:ident ( $($arguments:tt)* )
+            -> $returns:ty ; )* } )*
+    ) => {
         /// Every function of the FMI 2.0 API that takes an instance.
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         pub enum Function {
-            $($function,)*
+            $($($function,)*)*
         }
 
         impl Function {
             /// Every function, in declaration order.
-            pub const ALL: &'static [Function] = &[$(Function::$function,)*];
+            pub const ALL: &'static [Function] = &[$($(Function::$function,)*)*];
 
             pub fn c_name(self) -> &'static str {
                 match self {
-                    $(Function::$function => $c_name,)*
+                    $($(Function::$function => stringify!($c_name),)*)*
                 }
             }
         }
     };
 }
 
-functions! {
-    SetDebugLogging => "fmi2SetDebugLogging",
-    FreeInstance => "fmi2FreeInstance",
-    SetupExperiment => "fmi2SetupExperiment",
-    EnterInitializationMode => "fmi2EnterInitializationMode",
-    ExitInitializationMode => "fmi2ExitInitializationMode",
-    Terminate => "fmi2Terminate",
-    Reset => "fmi2Reset",
-    GetReal => "fmi2GetReal",
-    GetInteger => "fmi2GetInteger",
-    GetBoolean => "fmi2GetBoolean",
-    GetString => "fmi2GetString",
-    SetReal => "fmi2SetReal",
-    SetInteger => "fmi2SetInteger",
-    SetBoolean => "fmi2SetBoolean",
-    SetString => "fmi2SetString",
-    GetFMUstate => "fmi2GetFMUstate",
-    SetFMUstate => "fmi2SetFMUstate",
-    FreeFMUstate => "fmi2FreeFMUstate",
-    SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
-    SerializeFMUstate => "fmi2SerializeFMUstate",
-    DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
-    GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-    EnterEventMode => "fmi2EnterEventMode",
-    NewDiscreteStates => "fmi2NewDiscreteStates",
-    EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
-    CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
-    SetTime => "fmi2SetTime",
-    SetContinuousStates => "fmi2SetContinuousStates",
-    GetDerivatives => "fmi2GetDerivatives",
-    GetEventIndicators => "fmi2GetEventIndicators",
-    GetContinuousStates => "fmi2GetContinuousStates",
-    GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
-    SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-    GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-    DoStep => "fmi2DoStep",
-    CancelStep => "fmi2CancelStep",
-    GetStatus => "fmi2GetStatus",
-    GetRealStatus => "fmi2GetRealStatus",
-    GetIntegerStatus => "fmi2GetIntegerStatus",
-    GetBooleanStatus => "fmi2GetBooleanStatus",
-    GetStringStatus => "fmi2GetStringStatus",
-}
+crate::fmi2_api!(functions);
 
 const fn mask(states: &[InstanceState]) -> u16 {
     let mut m = 0;

@@ -1,0 +1,218 @@
+//! What every entry point does around its body: find the instance behind the host's pointer
+//! (refusing anything else, [`crate::marking`]), check the call sequence, catch panics, and
+//! turn a typed error into an `fmi2Status` plus one log line; and the host's arrays, values
+//! and strings as Rust references, refusing NULL and absurd counts.
+
+use std::ffi::{CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use crate::c_types::*;
+use crate::call_sequence::{allowed, allowed_mask, Function, InstanceState};
+use crate::instance::{FmiError, FmiResult, Instance};
+use crate::logging::Category;
+use crate::marking::{Marked, Owners, Refusal};
+use crate::model::Model;
+
+/// No host needs more value references in one call than this; a larger count is taken for a
+/// corrupted argument rather than read past the end of the host's array.
+pub const MAX_VALUE_REFERENCES: usize = 1 << 20;
+
+/// What an `fmi2Component` points to.
+pub type Component<M> = Marked<Instance<M>>;
+
+pub(crate) fn status(s: Status) -> fmi2Status {
+    s as fmi2Status
+}
+
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".to_string()
+    }
+}
+
+/// The component of model `M` behind `c`, or `None`. An instance of another model of this
+/// runtime is refused with a log line through that instance's own logger (the host's
+/// callback for it); other pointers cannot be logged about, having no logger.
+///
+/// # Safety
+/// `c` is NULL or a pointer the host got from an `fmi2Instantiate`.
+pub(crate) unsafe fn component<'a, M: Model>(
+    c: fmi2Component,
+    function: &str,
+) -> Option<&'a mut Component<M>> {
+    let owner = Owners::<M>::COMPONENT;
+    match Marked::from_raw(c, owner) {
+        Ok(component) => Some(component),
+        Err(refusal) => {
+            if let Refusal::OtherModel(foreign) = &refusal {
+                foreign.log_error(&format!(
+                    "{function}: the component is {}",
+                    refusal.describe(c, owner)
+                ));
+            }
+            None
+        }
+    }
+}
+
+/// The `logFmiCall` line of a call, with its arguments, when that category is on.
+///
+/// # Safety
+/// `c` is NULL or a pointer the host got from an `fmi2Instantiate`.
+pub unsafe fn log_call<M: Model>(c: fmi2Component, describe: &dyn Fn() -> String) {
+    if c.is_null() {
+        return;
+    }
+    let owner = Owners::<M>::COMPONENT;
+    if let Ok(component) = Marked::<Instance<M>>::from_raw(c, owner) {
+        let logger = &component.value.logger;
+        if logger.is_enabled(Category::FmiCall) {
+            logger.log(Status::Ok, Category::FmiCall, &describe());
+        }
+    }
+}
+
+/// Runs one FMI call on an instance: pointer and call-sequence checks, panic catching, the
+/// log line of an error, and the state an error moves the instance to.
+///
+/// # Safety
+/// `c` is NULL or a pointer from an `fmi2Instantiate`.
+pub(crate) unsafe fn call<M: Model>(
+    c: fmi2Component,
+    function: Function,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> fmi2Status {
+    let Some(component) = component::<M>(c, function.c_name()) else {
+        return status(Status::Error);
+    };
+    let instance = &mut component.value;
+    if !allowed(instance.interface, function, instance.state) {
+        let message = if allowed_mask(instance.interface, function) == 0 {
+            format!(
+                "{} is not part of {}, which this instance was instantiated for",
+                function.c_name(),
+                instance.interface.name()
+            )
+        } else {
+            format!(
+                "{} is not allowed in state {}",
+                function.c_name(),
+                instance.state.name()
+            )
+        };
+        return fail(instance, FmiError::error(message));
+    }
+    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
+        Ok(Ok(s)) => status(s),
+        Ok(Err(error)) => fail(instance, error),
+        Err(payload) => {
+            let message = format!(
+                "{}: internal error ({}); the instance cannot continue, free it",
+                function.c_name(),
+                panic_text(payload.as_ref())
+            );
+            fail(
+                instance,
+                FmiError {
+                    status: Status::Fatal,
+                    message,
+                },
+            )
+        }
+    }
+}
+
+/// The log line of an error, and the state it moves the instance to.
+pub(crate) fn fail<M: Model>(instance: &mut Instance<M>, error: FmiError) -> fmi2Status {
+    instance.logger.log(
+        error.status,
+        Category::for_status(error.status),
+        &error.message,
+    );
+    match error.status {
+        Status::Fatal => instance.state = InstanceState::Fatal,
+        Status::Error if instance.state != InstanceState::Fatal => {
+            instance.state = InstanceState::Error
+        }
+        _ => {}
+    }
+    status(error.status)
+}
+
+/// Runs `body` with panics caught: `on_panic` when it panicked.
+pub(crate) fn guarded<T>(body: impl FnOnce() -> T, on_panic: T) -> T {
+    catch_unwind(AssertUnwindSafe(body)).unwrap_or(on_panic)
+}
+
+/// A host array as a slice, refusing NULL with a positive count and absurd counts.
+///
+/// # Safety
+/// When non-NULL, `ptr` points to `n` valid elements, as FMI requires of the host.
+pub(crate) unsafe fn host_slice<'a, T>(
+    ptr: *const T,
+    n: usize,
+    function: Function,
+    what: &str,
+) -> FmiResult<&'a [T]> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if ptr.is_null() {
+        return Err(FmiError::error(format!(
+            "{}: {what} is NULL but its length is {n}",
+            function.c_name()
+        )));
+    }
+    if n > MAX_VALUE_REFERENCES {
+        return Err(FmiError::error(format!(
+            "{}: length {n} of {what} is more than {MAX_VALUE_REFERENCES}; refusing to read that far",
+            function.c_name()
+        )));
+    }
+    Ok(std::slice::from_raw_parts(ptr, n))
+}
+
+/// # Safety
+/// As [`host_slice`], for writing.
+pub(crate) unsafe fn host_slice_mut<'a, T>(
+    ptr: *mut T,
+    n: usize,
+    function: Function,
+    what: &str,
+) -> FmiResult<&'a mut [T]> {
+    host_slice(ptr as *const T, n, function, what)?;
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    Ok(std::slice::from_raw_parts_mut(ptr, n))
+}
+
+/// A host pointer to one value the FMU writes.
+///
+/// # Safety
+/// When non-NULL, `ptr` points to a valid `T`.
+pub(crate) unsafe fn host_value<'a, T>(
+    ptr: *mut T,
+    function: Function,
+    what: &str,
+) -> FmiResult<&'a mut T> {
+    ptr.as_mut().ok_or_else(|| {
+        FmiError::error(format!(
+            "{}: {what} is NULL; it must point to where the result goes",
+            function.c_name()
+        ))
+    })
+}
+
+/// The FMU's own copy of a host string, `None` for NULL.
+pub(crate) fn c_string(ptr: fmi2String) -> Option<CString> {
+    if ptr.is_null() {
+        return None;
+    }
+    // SAFETY: a non-NULL fmi2String is a NUL-terminated string.
+    Some(unsafe { CStr::from_ptr(ptr) }.to_owned())
+}

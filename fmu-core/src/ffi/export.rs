@@ -1,0 +1,53 @@
+//! [`export_fmi2!`](crate::export_fmi2): the 44 `extern "C"` functions of one model, written
+//! from the table of [`crate::fmi2_api`]. Each logs the call with its arguments under
+//! `logFmiCall` (when that category is on) and forwards to the generic function of the same
+//! arguments in [`crate::ffi`].
+
+/// Writes the 44 C entry points of FMI 2.0 for `$model`, a type implementing [`crate::Model`].
+/// Call it once, in the model's crate root.
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        #[allow(non_snake_case, clippy::missing_safety_doc, clippy::unused_unit)]
+        pub mod fmi2_entry_points {
+            #[allow(unused_imports)]
+            use super::*;
+            #[allow(unused_imports)]
+            use $crate::c_types::*;
+            $crate::fmi2_api!($crate::__fmi2_entry_points, [$model]);
+        }
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_entry_points {
+    (
+        [$model:ty]
+        without_instance { $( $variant:ident $name:ident $body:ident (
+            $($arg:ident : $ty:ty),*
+        ) -> $ret:ty ; )* }
+        $( $group:ident { $( $ivariant:ident $iname:ident $ibody:ident (
+            c : fmi2Component $(, $iarg:ident : $ity:ty)*
+        ) -> $iret:ty ; )* } )*
+    ) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+                $crate::ffi::$body::<$model>($($arg),*)
+            }
+        )*
+        $($(
+            #[no_mangle]
+            pub unsafe extern "C" fn $iname(c: fmi2Component $(, $iarg: $ity)*) -> $iret {
+                $crate::ffi::log_call::<$model>(c, &|| {
+                    format!(
+                        concat!(stringify!($iname), "(c = {:?}", $(", ", stringify!($iarg), " = {:?}",)* ")"),
+                        c $(, $iarg)*
+                    )
+                });
+                $crate::ffi::$ibody::<$model>(c $(, $iarg)*)
+            }
+        )*)*
+    };
+}

@@ -1,0 +1,174 @@
+//! FMU states: saving, restoring, freeing and (de)serializing. What an `fmi2FMUstate`
+//! points to is a marked ([`crate::marking`]) buffer in the serialized layout of
+//! [`crate::fmu_state`], so the in-memory state and its serialized form are the same bytes.
+
+use super::boundary::{call, host_slice, host_slice_mut, host_value};
+use crate::c_types::*;
+use crate::call_sequence::Function;
+use crate::instance::{FmiError, FmiResult};
+use crate::marking::{Marked, Owners};
+use crate::model::Model;
+
+/// What an `fmi2FMUstate` points to: the state in the serialized layout.
+pub type FmuState = Marked<Vec<u8>>;
+
+fn new_fmu_state<M: Model>(bytes: Vec<u8>) -> fmi2FMUstate {
+    Marked::into_raw(Marked::new(Owners::<M>::FMU_STATE, None, bytes))
+}
+
+/// The FMU state of model `M` behind a host's `fmi2FMUstate`, refusing NULL, freed and
+/// foreign pointers, and another model's FMU states.
+///
+/// # Safety
+/// `state` is NULL, from an fmi2GetFMUstate or fmi2DeSerializeFMUstate, or points to at
+/// least 8 readable bytes.
+unsafe fn fmu_state_of<'a, M: Model>(
+    state: fmi2FMUstate,
+    function: Function,
+) -> FmiResult<&'a mut FmuState> {
+    let owner = Owners::<M>::FMU_STATE;
+    Marked::from_raw(state, owner).map_err(|refusal| {
+        FmiError::error(format!(
+            "{}: FMUstate is {}",
+            function.c_name(),
+            refusal.describe(state, owner)
+        ))
+    })
+}
+
+/// The host's variable that holds an `fmi2FMUstate` (`fmi2FMUstate*` arguments), refusing
+/// NULL and an FMU state given where the address of such a variable belongs.
+///
+/// # Safety
+/// `slot` is NULL or points to a readable and writable `fmi2FMUstate`.
+unsafe fn state_slot<'a>(
+    slot: *mut fmi2FMUstate,
+    function: Function,
+) -> FmiResult<&'a mut fmi2FMUstate> {
+    let value = host_value(slot, function, "FMUstate")?;
+    if Marked::<()>::is_marked(slot.cast()) {
+        return Err(FmiError::error(format!(
+            "{}: FMUstate = {slot:p} is an object of this FMU itself, not the address of a variable \
+             holding an fmi2FMUstate (pass &state)",
+            function.c_name()
+        )));
+    }
+    Ok(value)
+}
+
+/// `fmi2GetFMUstate`: a new FMU state when `*state` is NULL, else the given one overwritten.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    const F: Function = Function::GetFMUstate;
+    call::<M>(c, F, |inst| {
+        let slot = state_slot(state, F)?;
+        if slot.is_null() {
+            let mut bytes = Vec::new();
+            inst.save_fmu_state(&mut bytes);
+            *slot = new_fmu_state::<M>(bytes);
+        } else {
+            inst.save_fmu_state(&mut fmu_state_of::<M>(*slot, F)?.value);
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    const F: Function = Function::SetFMUstate;
+    call::<M>(c, F, |inst| {
+        let saved = fmu_state_of::<M>(state, F)?;
+        inst.restore_fmu_state(F.c_name(), &saved.value)
+    })
+}
+
+/// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL; a NULL `*state` is ignored, as
+/// the standard says.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    const F: Function = Function::FreeFMUstate;
+    call::<M>(c, F, |_| {
+        let slot = state_slot(state, F)?;
+        if slot.is_null() {
+            return Ok(Status::Ok);
+        }
+        Marked::free(fmu_state_of::<M>(*slot, F)?);
+        *slot = std::ptr::null_mut();
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    const F: Function = Function::SerializedFMUstateSize;
+    call::<M>(c, F, |_| {
+        let saved = fmu_state_of::<M>(state, F)?;
+        *host_value(size, F, "size")? = saved.value.len();
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    buffer: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    const F: Function = Function::SerializeFMUstate;
+    call::<M>(c, F, |_| {
+        let saved = fmu_state_of::<M>(state, F)?;
+        if size != saved.value.len() {
+            return Err(FmiError::error(format!(
+                "{}: size = {size} is not the size of this FMU state, {} bytes (fmi2SerializedFMUstateSize)",
+                F.c_name(),
+                saved.value.len()
+            )));
+        }
+        host_slice_mut(buffer.cast::<u8>(), size, F, "serializedState")?
+            .copy_from_slice(&saved.value);
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2DeSerializeFMUstate`: the bytes are checked completely (header, length, checksum,
+/// every value) before an FMU state is made from them; the instance itself is not touched.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    buffer: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    const F: Function = Function::DeSerializeFMUstate;
+    call::<M>(c, F, |inst| {
+        let bytes = host_slice(buffer.cast::<u8>(), size, F, "serializedState")?;
+        let slot = state_slot(state, F)?;
+        let reused = match slot.is_null() {
+            true => None,
+            false => Some(fmu_state_of::<M>(*slot, F)?),
+        };
+        inst.check_fmu_state(F.c_name(), bytes)?;
+        match reused {
+            Some(existing) => {
+                existing.value.clear();
+                existing.value.extend_from_slice(bytes);
+            }
+            None => *slot = new_fmu_state::<M>(bytes.to_vec()),
+        }
+        Ok(Status::Ok)
+    })
+}

@@ -1,0 +1,168 @@
+//! `fmi2Get*` and `fmi2Set*`: the host's arrays as slices, then the instance's getter or
+//! setter. The models have Real and Integer (the runtime's `solver`) variables only.
+
+use super::boundary::{call, host_slice, host_slice_mut};
+use crate::c_types::*;
+use crate::call_sequence::Function;
+use crate::instance::{FmiError, FmiResult, Instance};
+use crate::model::Model;
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+unsafe fn get_values<M: Model, T>(
+    c: fmi2Component,
+    function: Function,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *mut T,
+    get: fn(&mut Instance<M>, &[u32], &mut [T]) -> FmiResult,
+) -> fmi2Status {
+    call::<M>(c, function, |inst| {
+        let vrs = host_slice(vr, n, function, "vr")?;
+        let out = host_slice_mut(values, n, function, "value")?;
+        get(inst, vrs, out)
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+unsafe fn set_values<M: Model, T>(
+    c: fmi2Component,
+    function: Function,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *const T,
+    set: fn(&mut Instance<M>, &[u32], &[T]) -> FmiResult,
+) -> fmi2Status {
+    call::<M>(c, function, |inst| {
+        let vrs = host_slice(vr, n, function, "vr")?;
+        let values = host_slice(values, n, function, "value")?;
+        set(inst, vrs, values)
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *mut f64,
+) -> fmi2Status {
+    get_values(c, Function::GetReal, vr, n, values, Instance::<M>::get_real)
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *const f64,
+) -> fmi2Status {
+    set_values(c, Function::SetReal, vr, n, values, Instance::<M>::set_real)
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *mut fmi2Integer,
+) -> fmi2Status {
+    get_values(
+        c,
+        Function::GetInteger,
+        vr,
+        n,
+        values,
+        Instance::<M>::get_integer,
+    )
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *const fmi2Integer,
+) -> fmi2Status {
+    set_values(
+        c,
+        Function::SetInteger,
+        vr,
+        n,
+        values,
+        Instance::<M>::set_integer,
+    )
+}
+
+/// Get or set of a type this model has no variables of: every value reference is unknown.
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+unsafe fn no_variables_of_type<M: Model>(
+    c: fmi2Component,
+    function: Function,
+    type_name: &'static str,
+    vr: *const fmi2ValueReference,
+    n: usize,
+) -> fmi2Status {
+    call::<M>(c, function, |_| {
+        let vrs = host_slice(vr, n, function, "vr")?;
+        match vrs.first() {
+            None => Ok(Status::Ok),
+            Some(vr) => Err(FmiError::error(format!(
+                "{}: value reference {vr} is not an {type_name} variable of {} (it has none)",
+                function.c_name(),
+                M::DECLARATION.name
+            ))),
+        }
+    })
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _values: *mut fmi2Boolean,
+) -> fmi2Status {
+    no_variables_of_type::<M>(c, Function::GetBoolean, "Boolean", vr, n)
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _values: *const fmi2Boolean,
+) -> fmi2Status {
+    no_variables_of_type::<M>(c, Function::SetBoolean, "Boolean", vr, n)
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _values: *mut fmi2String,
+) -> fmi2Status {
+    no_variables_of_type::<M>(c, Function::GetString, "String", vr, n)
+}
+
+/// # Safety
+/// FMI 2.0 pointer rules.
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _values: *const fmi2String,
+) -> fmi2Status {
+    no_variables_of_type::<M>(c, Function::SetString, "String", vr, n)
+}
