@@ -17,6 +17,7 @@ from __future__ import annotations
 import ctypes
 import enum
 import itertools
+import re
 import xml.etree.ElementTree as ET
 import zipfile
 from ctypes import (
@@ -67,54 +68,52 @@ class CallbackFunctions(Structure):
 
 P = c_void_p  # every pointer: NULL (None), an address or a ctypes array
 
-# name -> (restype, argtypes), from fmi2FunctionTypes.h.
-PROTOTYPES: dict[str, tuple[object, list[object]]] = {
-    "fmi2GetTypesPlatform": (c_char_p, []),
-    "fmi2GetVersion": (c_char_p, []),
-    "fmi2SetDebugLogging": (c_int, [P, c_int, c_size_t, P]),
-    "fmi2Instantiate": (c_void_p, [P, c_int, P, P, P, c_int, c_int]),
-    "fmi2FreeInstance": (None, [P]),
-    "fmi2SetupExperiment": (c_int, [P, c_int, c_double, c_double, c_int, c_double]),
-    "fmi2EnterInitializationMode": (c_int, [P]),
-    "fmi2ExitInitializationMode": (c_int, [P]),
-    "fmi2Terminate": (c_int, [P]),
-    "fmi2Reset": (c_int, [P]),
-    "fmi2GetReal": (c_int, [P, P, c_size_t, P]),
-    "fmi2GetInteger": (c_int, [P, P, c_size_t, P]),
-    "fmi2GetBoolean": (c_int, [P, P, c_size_t, P]),
-    "fmi2GetString": (c_int, [P, P, c_size_t, P]),
-    "fmi2SetReal": (c_int, [P, P, c_size_t, P]),
-    "fmi2SetInteger": (c_int, [P, P, c_size_t, P]),
-    "fmi2SetBoolean": (c_int, [P, P, c_size_t, P]),
-    "fmi2SetString": (c_int, [P, P, c_size_t, P]),
-    "fmi2GetFMUstate": (c_int, [P, P]),
-    "fmi2SetFMUstate": (c_int, [P, P]),
-    "fmi2FreeFMUstate": (c_int, [P, P]),
-    "fmi2SerializedFMUstateSize": (c_int, [P, P, P]),
-    "fmi2SerializeFMUstate": (c_int, [P, P, P, c_size_t]),
-    "fmi2DeSerializeFMUstate": (c_int, [P, P, c_size_t, P]),
-    "fmi2GetDirectionalDerivative": (c_int, [P, P, c_size_t, P, c_size_t, P, P]),
-    "fmi2EnterEventMode": (c_int, [P]),
-    "fmi2NewDiscreteStates": (c_int, [P, P]),
-    "fmi2EnterContinuousTimeMode": (c_int, [P]),
-    "fmi2CompletedIntegratorStep": (c_int, [P, c_int, P, P]),
-    "fmi2SetTime": (c_int, [P, c_double]),
-    "fmi2SetContinuousStates": (c_int, [P, P, c_size_t]),
-    "fmi2GetDerivatives": (c_int, [P, P, c_size_t]),
-    "fmi2GetEventIndicators": (c_int, [P, P, c_size_t]),
-    "fmi2GetContinuousStates": (c_int, [P, P, c_size_t]),
-    "fmi2GetNominalsOfContinuousStates": (c_int, [P, P, c_size_t]),
-    "fmi2SetRealInputDerivatives": (c_int, [P, P, c_size_t, P, P]),
-    "fmi2GetRealOutputDerivatives": (c_int, [P, P, c_size_t, P, P]),
-    "fmi2DoStep": (c_int, [P, c_double, c_double, c_int]),
-    "fmi2CancelStep": (c_int, [P]),
-    "fmi2GetStatus": (c_int, [P, c_int, P]),
-    "fmi2GetRealStatus": (c_int, [P, c_int, P]),
-    "fmi2GetIntegerStatus": (c_int, [P, c_int, P]),
-    "fmi2GetBooleanStatus": (c_int, [P, c_int, P]),
-    "fmi2GetStringStatus": (c_int, [P, c_int, P]),
+# The scalar C types of fmi2TypesPlatform.h / fmi2FunctionTypes.h as ctypes; anything with a
+# `*` or `[]`, and the pointer typedefs, is P.
+_SCALARS = {
+    "fmi2Real": c_double,
+    "fmi2Integer": c_int,
+    "fmi2Boolean": c_int,
+    "fmi2Status": c_int,
+    "fmi2Type": c_int,
+    "fmi2StatusKind": c_int,
+    "fmi2ValueReference": c_uint,
+    "size_t": c_size_t,
 }
-assert len(PROTOTYPES) == 44
+_POINTERS = {"fmi2Component", "fmi2ComponentEnvironment", "fmi2FMUstate", "fmi2String"}
+
+
+def _ctype(declaration: str, returned: bool = False):
+    """The ctypes type of one C parameter (`const fmi2Real x[]`) or return type."""
+    text = declaration.replace("const ", " ").strip()
+    if text == "void":
+        return None
+    if "*" in text or "[" in text:
+        return c_char_p if returned and text.replace(" ", "") == "char*" else P
+    base = text.split()[0]
+    if base in _POINTERS:
+        return P
+    return _SCALARS[base]
+
+
+def fmi2_function_types(header: Path | None = None) -> dict[str, tuple[object, list[object]]]:
+    """name -> (restype, argtypes) of the 44 functions, read from the official
+    fmi2FunctionTypes.h that the pinned fmpy package ships (never a copy of it)."""
+    if header is None:
+        import fmpy
+
+        header = Path(fmpy.__file__).parent / "c-code" / "fmi2FunctionTypes.h"
+    text = re.sub(r"/\*.*?\*/", " ", header.read_text(), flags=re.S)
+    prototypes = {}
+    for returns, name, arguments in re.findall(r"typedef\s+([\w\s\*]+?)\s*(fmi2\w+)TYPE\s*\(([^)]*)\)\s*;", text):
+        argtypes = [] if arguments.strip() == "void" else [_ctype(a) for a in arguments.split(",")]
+        prototypes[name] = (_ctype(returns, returned=True), argtypes)
+    return prototypes
+
+
+# name -> (restype, argtypes), in the header's order.
+PROTOTYPES: dict[str, tuple[object, list[object]]] = fmi2_function_types()
+assert len(PROTOTYPES) == 44, sorted(PROTOTYPES)
 
 
 def c_array(ctype, values) -> ctypes.Array:

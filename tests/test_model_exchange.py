@@ -6,13 +6,14 @@ scipy reference (``reference.py``, from the seed equations).
 
 from __future__ import annotations
 
-from ctypes import c_double, c_int, c_void_p
+from ctypes import c_double
 
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
 import reference as ref
+from fmi2_ctypes import PROTOTYPES
 from fmi_low_level import open_instance, refused, value_references
 from model_cases import CASES, MODELS, outputs
 
@@ -152,7 +153,7 @@ def test_model_exchange_refuses_calls_out_of_sequence_with_one_log_line_each(fmu
         model.log.clear()
         # Co-Simulation functions do not exist for a Model Exchange instance.
         do_step = model.dll.fmi2DoStep
-        do_step.argtypes, do_step.restype = [c_void_p, c_double, c_double, c_int], c_int
+        do_step.restype, do_step.argtypes = PROTOTYPES["fmi2DoStep"]
         assert do_step(model.component, 0.0, 0.1, 1) == FMI2_ERROR
         assert model.log.errors() == [
             "fmi2DoStep is not part of Model Exchange, which this instance was instantiated for"

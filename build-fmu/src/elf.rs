@@ -1,5 +1,6 @@
 //! What a built `.so` asks of the machine that loads it: the shared libraries it needs and
-//! the newest glibc symbol version among its references (the oldest glibc it runs on).
+//! the newest glibc symbol version among its references (the oldest glibc it runs on); and
+//! whether it exports the functions a host looks up, as a host can use them.
 
 use object::elf;
 use object::read::elf::ElfFile64;
@@ -54,4 +55,130 @@ pub fn report(library: &[u8]) -> Result<Report, String> {
         needed,
         newest_glibc: versions.pop().map(|(_, name)| name),
     })
+}
+
+/// How one of the required functions is present in a library.
+#[derive(Debug, PartialEq, Eq)]
+enum Export {
+    /// In the dynamic symbol table: a defined global function of default visibility.
+    Exported,
+    /// In the dynamic symbol table, but not as a host can use it.
+    Wrong(String),
+    /// Defined, but not in the dynamic symbol table: a host cannot find it.
+    NotExported(String),
+    Missing,
+}
+
+fn visibility_name(visibility: elf::SymbolVisibility) -> &'static str {
+    match visibility {
+        elf::STV_DEFAULT => "default",
+        elf::STV_INTERNAL => "internal",
+        elf::STV_HIDDEN => "hidden",
+        elf::STV_PROTECTED => "protected",
+        _ => "unknown",
+    }
+}
+
+fn binding_name(binding: elf::SymbolBind) -> &'static str {
+    match binding {
+        elf::STB_LOCAL => "local",
+        elf::STB_GLOBAL => "global",
+        elf::STB_WEAK => "weak",
+        _ => "other",
+    }
+}
+
+/// Refuses a library that does not export every function of `required` as a host loads
+/// it: a defined, global (or weak) function of default visibility in the dynamic symbol
+/// table. The error names each function that is missing or exported wrongly, and how.
+pub fn check_exports(library: &[u8], required: &[&str]) -> Result<(), String> {
+    use object::read::elf::Sym;
+    let file = ElfFile64::<Endianness>::parse(library)
+        .map_err(|e| format!("not a 64-bit ELF file: {e}"))?;
+    let endian = file.endian();
+    let sections = file.elf_section_table();
+    let table = |kind| {
+        sections
+            .symbols(endian, library, kind)
+            .map_err(|e| e.to_string())
+    };
+    let dynamic = table(elf::SHT_DYNSYM)?;
+    let all = table(elf::SHT_SYMTAB)?;
+    let mut exports = std::collections::HashMap::new();
+    for symbol in dynamic.symbols() {
+        let Ok(name) = symbol.name(endian, dynamic.strings()) else {
+            continue;
+        };
+        let name = String::from_utf8_lossy(name).into_owned();
+        let visibility = symbol.st_visibility();
+        let binding = symbol.st_bind();
+        let export = if symbol.is_undefined(endian) {
+            Export::Wrong("undefined (only imported)".to_string())
+        } else if symbol.st_type() != elf::STT_FUNC {
+            Export::Wrong("not a function".to_string())
+        } else if binding != elf::STB_GLOBAL && binding != elf::STB_WEAK {
+            Export::Wrong(format!("{} binding", binding_name(binding)))
+        } else if visibility != elf::STV_DEFAULT {
+            Export::Wrong(format!("{} visibility", visibility_name(visibility)))
+        } else {
+            Export::Exported
+        };
+        exports.insert(name, export);
+    }
+    for symbol in all.symbols() {
+        let Ok(name) = symbol.name(endian, all.strings()) else {
+            continue;
+        };
+        let name = String::from_utf8_lossy(name).into_owned();
+        if !symbol.is_undefined(endian) && !exports.contains_key(&name) {
+            // The linker turns hidden symbols into local ones of default visibility.
+            let how = match symbol.st_visibility() {
+                elf::STV_DEFAULT => format!(
+                    "defined as a {} symbol (hidden visibility or static), not exported",
+                    binding_name(symbol.st_bind())
+                ),
+                other => format!(
+                    "defined with {} visibility, not exported",
+                    visibility_name(other)
+                ),
+            };
+            exports.insert(name, Export::NotExported(how));
+        }
+    }
+    let mut missing = Vec::new();
+    let mut wrong = Vec::new();
+    for name in required {
+        match exports.get(*name).unwrap_or(&Export::Missing) {
+            Export::Exported => {}
+            Export::Missing => missing.push(*name),
+            Export::Wrong(how) | Export::NotExported(how) => wrong.push(format!("{name} ({how})")),
+        }
+    }
+    if missing.is_empty() && wrong.is_empty() {
+        return Ok(());
+    }
+    let mut problems = Vec::new();
+    if !missing.is_empty() {
+        problems.push(format!(
+            "it lacks {} of the {} FMI 2.0 functions: {}",
+            missing.len(),
+            required.len(),
+            missing.join(", ")
+        ));
+    }
+    if !wrong.is_empty() {
+        problems.push(format!(
+            "a host cannot load {}: {}",
+            if wrong.len() == 1 {
+                "this one"
+            } else {
+                "these"
+            },
+            wrong.join(", ")
+        ));
+    }
+    Err(format!(
+        "{}; does the model crate call `fmu_core::export_fmi2!(ItsModel)` once in its lib.rs?",
+        problems.join("; ")
+    ))
 }

@@ -8,8 +8,10 @@
 //!   SSP archive and OSP folder (`target/ssp/`).
 //! - `fuzz [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, a bounded run each.
 //! - `test`: every test of the project: the crates' unit tests, then the packaged FMUs and
-//!   systems through third-party hosts in a Python virtual environment it creates itself,
-//!   then a bounded fuzzing run.
+//!   systems through third-party hosts in a Python virtual environment it creates itself
+//!   (after the check of the exported signatures against the official FMI 2.0 headers,
+//!   `header_check.rs`), then a bounded fuzzing run.
+//! - `check-headers`: that check alone.
 //! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, and the
 //!   time of one `fmi2DoStep`; prints tables, asserts nothing.
 //! - `plot [SYSTEM ...]`: runs each closed loop in libcosim and writes `docs/img/<System>.png`.
@@ -18,6 +20,7 @@ mod bench;
 mod docs;
 mod elf;
 mod fuzz;
+mod header_check;
 mod models;
 mod package;
 mod ssp;
@@ -34,6 +37,7 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
                                             target/ssp/<System>/OspSystemStructure.xml\n\
   update-model-descriptions                 rewrite modelDescription/*.xml from the declarations\n\
   fuzz [--seconds N] [TARGET...]            run the fuzz targets of fuzz/ for N s each (default 10)\n\
+  check-headers                             compile the exported C signatures against the official FMI 2.0 headers\n\
   test                                      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos)\n\
   bench                                     solver accuracy per cost against scipy, and ns per fmi2DoStep\n\
   plot [SYSTEM ...]                         run the closed loops in libcosim, write docs/img/<System>.png";
@@ -163,6 +167,9 @@ fn run(args: &[String]) -> Result<(), String> {
         Some("update-model-descriptions") => update_model_descriptions(),
         Some("fuzz") => fuzz::run(&args[1..]).map(|_| ()),
         Some("test") => test_runner::run(&args[1..]),
+        Some("check-headers") => {
+            header_check::run(&test_runner::python_environment(&package::workspace_root())?)
+        }
         Some("bench") => bench::run(),
         Some("plot") => {
             let selected = args[1..]

@@ -1,6 +1,7 @@
 //! `cargo xtask package-fmus`: builds each model's cdylib in release mode and zips it with its
 //! generated modelDescription.xml and documentation into `<out>/<ModelName>.fmu`. Entries are
-//! sorted and carry a fixed timestamp, so two runs give byte-identical archives.
+//! sorted and carry a fixed timestamp, so two runs give byte-identical archives. A library
+//! that does not export the 44 FMI 2.0 functions as a host needs them is refused.
 
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
@@ -82,6 +83,14 @@ pub fn zip_archive(mut files: Vec<(String, Vec<u8>)>) -> Result<Vec<u8>, String>
     Ok(cursor.into_inner())
 }
 
+/// The 44 functions every FMU binary exports, from fmu-core's table.
+pub fn fmi2_function_names() -> Vec<&'static str> {
+    fmu_core::fmi2_api::SIGNATURES
+        .iter()
+        .map(|s| s.name)
+        .collect()
+}
+
 pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, String> {
     for model in models {
         model
@@ -99,6 +108,13 @@ pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, St
             .map_err(|e| format!("cannot read {}: {e}", library_path.display()))?;
         let report =
             elf::report(&library).map_err(|e| format!("{}: {e}", library_path.display()))?;
+        elf::check_exports(&library, &fmi2_function_names()).map_err(|e| {
+            format!(
+                "{} is not an FMU binary of {}: {e}",
+                library_path.display(),
+                model.name()
+            )
+        })?;
         let path = out.join(format!("{}.fmu", model.name()));
         std::fs::write(&path, fmu_bytes(model, &library)?)
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;

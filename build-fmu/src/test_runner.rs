@@ -83,6 +83,7 @@ pub fn run(pytest_args: &[String]) -> Result<(), String> {
     let ssp_dir = target_dir().join("ssp");
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
     let python = python_environment(&root)?;
+    crate::header_check::run(&python)?;
     run_command(
         Command::new(&python)
             .current_dir(&root)

@@ -219,3 +219,95 @@ mod systems {
         }
     }
 }
+
+mod exports {
+    use crate::elf::check_exports;
+    use crate::package::{fmi2_function_names, target_dir};
+
+    /// A shared library compiled by the C compiler from `source`.
+    fn c_library(name: &str, source: &str) -> Vec<u8> {
+        let dir = target_dir().join("export-check").join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        let c_file = dir.join("library.c");
+        let library = dir.join("library.so");
+        std::fs::write(&c_file, source).unwrap();
+        let compiler = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
+        let status = std::process::Command::new(&compiler)
+            .args(["-shared", "-fPIC", "-o"])
+            .arg(&library)
+            .arg(&c_file)
+            .status()
+            .unwrap_or_else(|e| panic!("{compiler} (needed to build a test library): {e}"));
+        assert!(
+            status.success(),
+            "{compiler} failed on {}",
+            c_file.display()
+        );
+        std::fs::read(&library).unwrap()
+    }
+
+    /// A C definition of each function (the signature does not matter to the symbol table),
+    /// with the attributes `how` gives it; `None` leaves it out.
+    fn library_source(how: impl Fn(&str) -> Option<&'static str>) -> String {
+        fmi2_function_names()
+            .iter()
+            .filter_map(|name| {
+                how(name).map(|attributes| format!("{attributes} void {name}(void) {{}}\n"))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_library_with_all_44_functions_exported_passes() {
+        let library = c_library("complete", &library_source(|_| Some("")));
+        assert_eq!(check_exports(&library, &fmi2_function_names()), Ok(()));
+    }
+
+    #[test]
+    fn a_library_without_export_fmi2_is_refused_naming_every_function() {
+        let library = c_library(
+            "no-exports",
+            "int model_data = 1;\nint model_function(void) { return 2; }\n",
+        );
+        let error = check_exports(&library, &fmi2_function_names()).unwrap_err();
+        assert!(
+            error.contains(
+                "it lacks 44 of the 44 FMI 2.0 functions: fmi2GetTypesPlatform, fmi2GetVersion"
+            ),
+            "{error}"
+        );
+        assert!(error.contains("fmi2GetStringStatus"), "{error}");
+        assert!(error.contains("export_fmi2!"), "{error}");
+    }
+
+    #[test]
+    fn a_missing_function_and_wrong_visibilities_are_named() {
+        let library = c_library(
+            "wrong",
+            &library_source(|name| match name {
+                "fmi2CancelStep" => None,
+                "fmi2DoStep" => Some("__attribute__((visibility(\"hidden\")))"),
+                "fmi2GetReal" => Some("__attribute__((visibility(\"protected\")))"),
+                "fmi2Reset" => Some("static"),
+                _ => Some(""),
+            }),
+        );
+        let error = check_exports(&library, &fmi2_function_names()).unwrap_err();
+        assert!(
+            error.contains("it lacks 1 of the 44 FMI 2.0 functions: fmi2CancelStep;"),
+            "{error}"
+        );
+        assert!(error.contains("fmi2DoStep (defined as a local symbol (hidden visibility or static), not exported)"), "{error}");
+        assert!(
+            error.contains("fmi2GetReal (protected visibility)"),
+            "{error}"
+        );
+        assert!(
+            error.contains(
+                "fmi2Reset (defined as a local symbol (hidden visibility or static), not exported)"
+            ),
+            "{error}"
+        );
+        assert!(!error.contains("fmi2SetReal"), "{error}");
+    }
+}

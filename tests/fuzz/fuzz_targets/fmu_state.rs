@@ -49,8 +49,7 @@ fuzz_target!(|data: &[u8]| {
             (f.exit_initialization_mode)(c);
         }
         let mut state: fmi2FMUstate = std::ptr::null_mut();
-        let status =
-            (f.deserialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state);
+        let status = (f.deserialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state);
         if status == Status::Ok as i32 {
             (f.set_fmu_state)(c, state);
             let mut values = [0.0; 3];
