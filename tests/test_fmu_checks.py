@@ -16,6 +16,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import hosts
+from fmi2_ctypes import PROTOTYPES
 import reference as pendulum_reference
 import reference_manipulator
 import reference_quadrotor
@@ -198,3 +199,13 @@ def test_libcosim_steps_without_error_log_lines_to_the_reference_state(fmu_path,
     error = {n: abs(final[vr[n]] - value) for n, value in expected.items()}
     assert max(error.values()) <= 1e-5, "libcosim's final state differs from the reference: " + ", ".join(
         f"{n} {e:.2e}" for n, e in error.items())
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_documentation_lists_the_44_c_functions_with_the_official_argument_count(unpacked_fmu, model):
+    html = (unpacked_fmu(model) / "documentation/index.html").read_text(encoding="utf-8")
+    listed = dict(re.findall(r"^[^\n(]*?\b(fmi2\w+)\(([^)]*)\);$", html, flags=re.M))
+    assert list(listed) == hosts.FMI2_FUNCTIONS, "the documentation lists other functions than fmi2FunctionTypes.h"
+    for name, (_, argtypes) in PROTOTYPES.items():
+        arguments = [] if listed[name] == "void" else listed[name].split(", ")
+        assert len(arguments) == len(argtypes), f"{name}({listed[name]}) vs {len(argtypes)} arguments in the header"

@@ -1,6 +1,8 @@
 //! `documentation/index.html` of an FMU: the model's equations, variable table, default
-//! parameters and their source, all from the declaration.
+//! parameters and their source, all from the declaration, and the C functions the binary
+//! exports.
 
+use fmu_core::fmi2_api::{c_prototype, SIGNATURES};
 use fmu_core::solver::settings::{self, Method, SolverSettings};
 use fmu_core::solver::{MAX_INTERNAL_STEPS, MIN_RELATIVE_TOLERANCE};
 use fmu_core::{Initial, ModelDeclaration};
@@ -147,7 +149,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
          <p>The same binary is a Model Exchange FMU (the host integrates; no events). Both interfaces give exact \
          directional derivatives (dual numbers through the same equations), FMU states that can be saved, restored and \
          serialized, and, in Co-Simulation, input derivatives of orders 1 and 2 and output derivatives of orders 1 and 2.</p>\n\
-         </body>\n</html>\n",
+         {functions}</body>\n</html>\n",
         name = escape(decl.name),
         summary = escape(decl.documentation.summary),
         equations = escape(decl.documentation.equations),
@@ -161,5 +163,30 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
         fixed_step = defaults.fixed_step,
         min_rtol = MIN_RELATIVE_TOLERANCE,
         max_steps = MAX_INTERNAL_STEPS,
+        functions = c_functions_html(),
     )
+}
+
+/// The 44 C functions the binary exports, by group, as their prototypes (from fmu-core's
+/// table, the one `export_fmi2!` writes them from).
+fn c_functions_html() -> String {
+    let mut out = String::from(
+        "<h2>C functions</h2>\n<p>The binary exports the 44 functions of FMI 2.0 \
+         (<code>fmi2Functions.h</code>), with these prototypes:</p>\n",
+    );
+    let mut group = None;
+    for signature in SIGNATURES {
+        let title = signature.group.title();
+        if group != Some(title) {
+            if group.is_some() {
+                out.push_str("</pre>\n");
+            }
+            out.push_str(&format!("<h3>{title}</h3>\n<pre>"));
+            group = Some(title);
+        }
+        out.push_str(&escape(&c_prototype(signature)));
+        out.push('\n');
+    }
+    out.push_str("</pre>\n");
+    out
 }

@@ -36,7 +36,7 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
   package-systems [--system NAME] [--out DIR]  the closed loops' FMUs, then target/ssp/<System>.ssp and\n\
                                             target/ssp/<System>/OspSystemStructure.xml\n\
   update-model-descriptions                 rewrite modelDescription/*.xml from the declarations\n\
-  fuzz [--seconds N] [TARGET...]            run the fuzz targets of fuzz/ for N s each (default 10)\n\
+  fuzz [--seconds N] [TARGET...]            run the fuzz targets of tests/fuzz/ for N s each (default 10)\n\
   check-headers                             compile the exported C signatures against the official FMI 2.0 headers\n\
   test                                      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos)\n\
   bench                                     solver accuracy per cost against scipy, and ns per fmi2DoStep\n\

@@ -212,7 +212,7 @@ impl Refusal {
             Refusal::Null => "NULL".to_string(),
             Refusal::Freed => format!("{pointer:p}, which was freed already"),
             Refusal::Unmarked => format!(
-                "{pointer:p}, which is not {} of {} (freed already, or not made by this FMU)",
+                "{pointer:p}, which is not {} of this FMU ({}): freed already, or not made by it",
                 expected.kind.noun(),
                 expected.name
             ),
