@@ -1,7 +1,7 @@
 //! The header-compatibility check of `cargo xtask test`: the C compiler reads the official
 //! FMI 2.0 headers (shipped in the pinned fmpy package of the test environment) together with
 //! the C prototypes of fmu-core's table of functions ([`fmu_core::fmi2_api`], from which
-//! `export_fmi2!` writes the exported functions), in `tests/c_host/fmi2_header_check.c`. Any
+//! `export_fmi2!` writes the exported functions), in `tests/conformance/fmi2_header_check.c`. Any
 //! signature that differs from the standard's is a compile error. So that the check itself
 //! cannot pass vacuously, the same file is compiled with deliberately wrong prototypes too,
 //! and each must be refused, naming the function.
@@ -46,7 +46,7 @@ fn compile(headers: &Path, name: &str, prototypes: &str) -> Result<Result<(), St
         .arg(&dir)
         .arg("-I")
         .arg(headers)
-        .arg(workspace_root().join("tests/c_host/fmi2_header_check.c"))
+        .arg(workspace_root().join("tests/conformance/fmi2_header_check.c"))
         .output()
         .map_err(|e| format!("{compiler}: {e}"))?;
     Ok(match out.status.success() {
