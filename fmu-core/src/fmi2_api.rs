@@ -298,7 +298,7 @@ macro_rules! signatures {
     ($( $group:ident { $( $variant:ident $name:ident $body:ident (
         $($arg:ident : $ty:ty),*
     ) -> $ret:ty ; )* } )*) => {
-        /// Every function of the FMI 2.0 API, in the order of `fmi2Functions.h`.
+        /// Every function of the FMI 2.0 API, by group (those without an instance first).
         pub const SIGNATURES: &[Signature] = &[$($(
             Signature {
                 name: stringify!($name),

@@ -205,7 +205,7 @@ def test_libcosim_steps_without_error_log_lines_to_the_reference_state(fmu_path,
 def test_documentation_lists_the_44_c_functions_with_the_official_argument_count(unpacked_fmu, model):
     html = (unpacked_fmu(model) / "documentation/index.html").read_text(encoding="utf-8")
     listed = dict(re.findall(r"^[^\n(]*?\b(fmi2\w+)\(([^)]*)\);$", html, flags=re.M))
-    assert list(listed) == hosts.FMI2_FUNCTIONS, "the documentation lists other functions than fmi2FunctionTypes.h"
+    assert sorted(listed) == sorted(hosts.FMI2_FUNCTIONS), "the documentation lists other functions than fmi2FunctionTypes.h"
     for name, (_, argtypes) in PROTOTYPES.items():
         arguments = [] if listed[name] == "void" else listed[name].split(", ")
         assert len(arguments) == len(argtypes), f"{name}({listed[name]}) vs {len(argtypes)} arguments in the header"

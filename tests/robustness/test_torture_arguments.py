@@ -116,7 +116,13 @@ def instantiate_raw(model, name=b"raw", fmu_type=FMI2_CO_SIMULATION, guid=None, 
     guid = info.guid.encode() if guid is None else guid
     component = library.fmi2Instantiate(name, fmu_type, guid, resources, pointer, 0, int(logging_on))
     FIGURES.add("calls")
+    # The FMU may call the logger until fmi2FreeInstance returns (it logs that call under
+    # logFmiCall): the host's callbacks must outlive the instance, which the caller frees.
+    _HOSTS.append(host)
     return library, component, host.lines[environment]
+
+
+_HOSTS: list[Host] = []
 
 
 def other_guid(model: str) -> bytes:
