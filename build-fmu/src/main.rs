@@ -12,11 +12,13 @@
 //!   (after the check of the exported signatures against the official FMI 2.0 headers,
 //!   `header_check.rs`), then a bounded fuzzing run.
 //! - `check-headers`: that check alone.
-//! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, and the
-//!   time of one `fmi2DoStep`; prints tables, asserts nothing.
+//! - `bench`: accuracy per cost of the solvers inside `fmi2DoStep` against scipy, the time
+//!   of one `fmi2DoStep`, and what an instance costs a native host (`.so` size,
+//!   fmi2Instantiate + fmi2FreeInstance, first-instance RSS); prints tables, asserts nothing.
 //! - `plot [SYSTEM ...]`: runs each closed loop in libcosim and writes `docs/img/<System>.png`.
 
 mod bench;
+mod bench_instantiate;
 mod docs;
 mod elf;
 mod fuzz;
@@ -39,7 +41,7 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
   fuzz [--seconds N] [TARGET...]            run the fuzz targets of tests/fuzz/ for N s each (default 10)\n\
   check-headers                             compile the exported C signatures against the official FMI 2.0 headers\n\
   test                                      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos)\n\
-  bench                                     solver accuracy per cost against scipy, and ns per fmi2DoStep\n\
+  bench                                     solver accuracy per cost against scipy, ns per fmi2DoStep, instantiate/free and .so size\n\
   plot [SYSTEM ...]                         run the closed loops in libcosim, write docs/img/<System>.png";
 
 struct PackageArgs {

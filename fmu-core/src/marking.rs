@@ -46,28 +46,12 @@ const FREED: u64 = 0xdead_dead_dead_dead;
 /// No model name is this long; a longer one in a header means it is not a header.
 const MAX_NAME_LENGTH: usize = 256;
 
-/// The identity of a model in its marks: a hash (FNV-1a, 64 bits) of its name, description
-/// and the number of variables of each role, so that two models of the same runtime in one
-/// process never take each other's pointers.
-///
-/// The one place that decides what identifies a model: when the GUID is a compile-time
-/// constant, hash the GUID here instead.
+/// The identity of a model in its marks: a 64-bit FNV-1a hash of its GUID (itself a hash of
+/// the whole declaration and of the runtime's part of the interface,
+/// [`crate::description::guid_of`]), computed when the library is compiled, so that two
+/// models of this runtime in one process never take each other's pointers.
 pub const fn model_mark(declaration: &ModelDeclaration) -> u64 {
-    let mut hash = fnv1a(FNV_OFFSET, declaration.name.as_bytes());
-    hash = fnv1a(hash, &[0]);
-    hash = fnv1a(hash, declaration.description.as_bytes());
-    let counts = [
-        declaration.parameters.len() as u64,
-        declaration.inputs.len() as u64,
-        declaration.states.len() as u64,
-        declaration.outputs.len() as u64,
-    ];
-    let mut i = 0;
-    while i < counts.len() {
-        hash = fnv1a(hash, &counts[i].to_le_bytes());
-        i += 1;
-    }
-    hash
+    fnv1a(FNV_OFFSET, &crate::description::guid_of(declaration))
 }
 
 const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
