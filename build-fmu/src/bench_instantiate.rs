@@ -16,20 +16,6 @@ use crate::package::{target_dir, workspace_root};
 /// Pairs of fmi2Instantiate + fmi2FreeInstance per timed batch.
 const PAIRS: u32 = 2000;
 
-fn fmi_headers(python: &Path) -> Result<String, String> {
-    let output = Command::new(python)
-        .args([
-            "-c",
-            "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
-        ])
-        .output()
-        .map_err(|e| format!("{}: {e}", python.display()))?;
-    if !output.status.success() {
-        return Err("fmpy's FMI headers not found".to_string());
-    }
-    Ok(String::from_utf8_lossy(&output.stdout).trim().to_string())
-}
-
 /// Runs the native host on every packaged model's library (`cargo xtask bench` packages them
 /// first, so `target/release/` holds them).
 pub fn run(python: &Path) -> Result<(), String> {
@@ -38,7 +24,10 @@ pub fn run(python: &Path) -> Result<(), String> {
     let compiler = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
     let status = Command::new(&compiler)
         .args(["-O2", "-std=c11", "-Wall", "-Wextra", "-Werror"])
-        .arg(format!("-I{}", fmi_headers(python)?))
+        .arg(format!(
+            "-I{}",
+            crate::header_check::official_headers(python)?.display()
+        ))
         .arg(root.join("build-fmu/instantiate_bench.c"))
         .args(["-ldl", "-o"])
         .arg(&host)

@@ -13,8 +13,9 @@ use fmu_core::fmi2_api::{c_header_of, c_prototype, c_prototypes_header, Signatur
 
 use crate::package::{target_dir, workspace_root};
 
-/// The folder of `fmi2Functions.h` in the test environment's fmpy.
-fn official_headers(python: &Path) -> Result<PathBuf, String> {
+/// The folder of the official FMI 2.0 headers (`fmi2Functions.h`, ...) in the test
+/// environment's fmpy.
+pub(crate) fn official_headers(python: &Path) -> Result<PathBuf, String> {
     let out = Command::new(python)
         .args([
             "-c",
