@@ -44,6 +44,9 @@ pub enum Command {
     /// Run every test: the crates' unit tests, then the FMUs and systems through fmpy, fmutool, libcosim,
     /// Ecos and headless Chromium, then a bounded fuzzing run.
     Test(Test),
+    /// Compile the exported C signatures (fmu-core's table) against the official FMI 2.0 headers of
+    /// the test environment's fmpy, and wrong ones that must be refused (part of `test`).
+    CheckHeaders,
     /// Solver accuracy per cost against scipy, nanoseconds per fmi2DoStep, instantiate + free and .so size
     /// (prints tables, asserts nothing).
     Bench(Bench),

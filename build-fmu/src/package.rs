@@ -1,6 +1,7 @@
 //! `cargo xtask package-fmus`: builds each model's cdylib in release mode and zips it with its
 //! generated modelDescription.xml and documentation into `<out>/<ModelName>.fmu`. Entries are
-//! sorted and carry a fixed timestamp, so two runs give byte-identical archives.
+//! sorted and carry a fixed timestamp, so two runs give byte-identical archives. A library
+//! that does not export the 44 FMI 2.0 functions as a host needs them is refused.
 
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
@@ -82,6 +83,14 @@ pub fn zip_archive(mut files: Vec<(String, Vec<u8>)>) -> Result<Vec<u8>, String>
     Ok(cursor.into_inner())
 }
 
+/// The 44 functions every FMU binary exports, from fmu-core's table.
+pub fn fmi2_function_names() -> Vec<&'static str> {
+    fmu_core::fmi2_api::SIGNATURES
+        .iter()
+        .map(|s| s.name)
+        .collect()
+}
+
 /// The archive of each model, `<out>/<Model>.fmu`. The earlier archive of every selected model
 /// is removed first and each new one is written under a temporary name and renamed when it
 /// is complete, so after a failure no `.fmu` from an earlier build is left to be simulated by
@@ -149,6 +158,13 @@ fn package_into(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, S
             .map_err(|e| format!("cannot read {}: {e}", library_path.display()))?;
         let report =
             elf::report(&library).map_err(|e| format!("{}: {e}", library_path.display()))?;
+        elf::check_exports(&library, &fmi2_function_names()).map_err(|e| {
+            format!(
+                "{} is not an FMU binary of {}: {e}",
+                library_path.display(),
+                model.name()
+            )
+        })?;
         let path = fmu_path(out, model);
         write_whole(
             &path,

@@ -27,6 +27,7 @@ const COMMANDS: &[&str] = &[
     "update-model-descriptions",
     "fuzz",
     "venv",
+    "check-headers",
     "test",
     "bench",
     "plot",
