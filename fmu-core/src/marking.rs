@@ -287,6 +287,7 @@ impl<T> Marked<T> {
 mod tests {
     use super::*;
     use crate::logging::Logger;
+    use crate::model::Variables;
     use crate::test_model::Toy as Oscillator;
     use std::ffi::CString;
 
@@ -302,7 +303,7 @@ mod tests {
     /// A second model: the oscillator's declaration under another name.
     const OTHER: ModelDeclaration = ModelDeclaration {
         name: "OtherOscillator",
-        ..<Oscillator as Model>::DECLARATION
+        ..<Oscillator as Variables>::DECLARATION
     };
 
     #[test]
