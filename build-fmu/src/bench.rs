@@ -6,7 +6,8 @@
 //!    the same equations (`tests/bench_solvers.py`);
 //! 2. nanoseconds per `fmi2DoStep` at h = 1 ms for each solver, through each model's C
 //!    entry points linked from its rlib into the bench binary `benches/do_step.rs` (so that
-//!    Python's call overhead is not measured).
+//!    Python's call overhead is not measured);
+//! 3. sweep throughput of `python/fmu_sweep`, serially and on two dask workers (`sweeps.rs`).
 
 use std::process::Command;
 
@@ -57,6 +58,10 @@ pub fn run() -> Result<(), String> {
                 .map(|fields| fields.split_whitespace().collect::<Vec<_>>().join(" | ")),
         );
     }
+    let ssp_dir = target_dir().join("ssp");
+    let systems: Vec<&'static crate::systems::System> = crate::systems::SYSTEMS.iter().collect();
+    crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
+    crate::sweeps::bench(&root, &python, &fmu_dir, &ssp_dir)?;
     println!("\nOne fmi2DoStep at h = 1 ms, 10 s from the start values, median of 5 runs (`benches/do_step.rs`):\n");
     println!("| model | solver | tolerance | ns per fmi2DoStep | RHS evaluations per step |");
     println!("|---|---|---|---:|---:|");

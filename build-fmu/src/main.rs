@@ -21,6 +21,7 @@ mod fuzz;
 mod models;
 mod package;
 mod ssp;
+mod sweeps;
 mod systems;
 mod test_runner;
 

@@ -37,7 +37,7 @@ pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
     if std::fs::read_to_string(&stamp).ok().as_deref() == Some(stamp_value.as_str())
         && python.exists()
     {
-        return Ok(python);
+        return crate::sweeps::install(root, python);
     }
     println!("creating the Python test environment in {}", venv.display());
     let interpreter = std::env::var("PYTHON").unwrap_or_else(|_| "python3".to_string());
@@ -63,7 +63,7 @@ pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
         "pip install -r tests/requirements.txt",
     )?;
     std::fs::write(&stamp, stamp_value).map_err(|e| e.to_string())?;
-    Ok(python)
+    crate::sweeps::install(root, python)
 }
 
 pub fn run(pytest_args: &[String]) -> Result<(), String> {

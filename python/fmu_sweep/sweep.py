@@ -1,0 +1,375 @@
+"""A sweep: every sample run once, on dask.distributed or serially, into one Parquet file.
+
+- Distribution: the target (the FMU bytes, the system's start values) and the plan travel
+  once to every worker inside a ``WorkerPlugin``, which dask also gives to workers that join
+  or are restarted later; each worker process builds one ``Runner`` from it on first use and
+  reuses its instances through ``fmi2Reset``. Samples go out in chunks (one task each).
+- Nothing lost: a run that fails is a row with its status and the FMU's log lines. A worker
+  that dies loses its tasks to the scheduler, which runs them again elsewhere; a task whose
+  workers keep dying (dask's ``KilledWorker``) is split into one task per sample, and a sample
+  that still kills its worker is recorded as ``crashed``. Rows are kept by sample number, so
+  each sample is in the output exactly once however often a task ran.
+- Resume: finished rows are flushed as they arrive to ``<out>.partial/`` (one small Parquet
+  file each batch) and merged into ``<out>`` at the end; ``resume=True`` reads both and runs
+  only the samples missing from them, after checking that their inputs are the same.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from distributed import WorkerPlugin
+
+from .description import Target
+from .samples import SampleError, Samples, check
+from .simulate import Plan, Runner
+
+# Columns whose values depend on where and how fast a sample ran, not on the sample.
+TIMING_COLUMNS = ("do_step_s", "wall_time_s", "worker")
+STATUSES = ("ok", "discard", "error", "fatal", "exception", "crashed", "refused")
+
+
+@dataclass
+class Report:
+    out: Path
+    counts: dict[str, int]
+    ran: int
+    skipped: int
+    seconds: float
+    workers: int
+    statuses_by_sample: dict[int, str] = field(default_factory=dict)
+
+    def line(self) -> str:
+        counts = ", ".join(f"{n} {s}" for s, n in sorted(self.counts.items()))
+        rate = self.ran / self.seconds if self.seconds > 0 else math.inf
+        return (
+            f"{self.out}: {sum(self.counts.values())} samples ({counts}); ran {self.ran} in "
+            f"{self.seconds:.1f} s on {self.workers} worker(s) ({rate:.1f} runs/s), {self.skipped} already done"
+        )
+
+
+class SweepPlugin(WorkerPlugin):
+    """Carries the target and the plan to each worker; one Runner per worker process."""
+
+    def __init__(self, name: str, target: Target, columns: list[str], plan: Plan):
+        self.name, self.target, self.columns, self.plan = name, target, columns, plan
+        self._runner = None
+
+    def setup(self, worker=None):
+        self._runner = None
+
+    def teardown(self, worker=None):
+        if self._runner is not None:
+            self._runner.close()
+            self._runner = None
+
+    def runner(self) -> Runner:
+        if self._runner is None:
+            self._runner = Runner(self.target, self.columns)
+        return self._runner
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_runner"] = None
+        return state
+
+
+def run_chunk(plugin_name: str, chunk: list[tuple[int, list[float]]]) -> list[dict]:
+    """The task each worker runs: a few samples in a row on its reused instances."""
+    from distributed import get_worker
+
+    plugin = get_worker().plugins[plugin_name]
+    runner = plugin.runner()
+    return [runner.run(sample, values, plugin.plan) for sample, values in chunk]
+
+
+def _schema(samples: Samples, plan: Plan):
+    import pyarrow as pa
+
+    fields = [pa.field("sample", pa.int64())]
+    fields += [pa.field(c, pa.float64()) for c in samples.columns]
+    fields += [pa.field("status", pa.string()), pa.field("message", pa.string()), pa.field("t_end", pa.float64())]
+    fields += [pa.field(m.text, pa.float64()) for m in plan.metrics]
+    if plan.trajectories:
+        fields += [pa.field(f"trajectory:{n}", pa.list_(pa.float64())) for n in plan.trajectories]
+        fields.append(pa.field("trajectory:time", pa.list_(pa.float64())))
+    fields += [pa.field("do_step_s", pa.float64()), pa.field("wall_time_s", pa.float64()), pa.field("worker", pa.string())]
+    return pa.schema(fields)
+
+
+def _metadata(target: Target, plan: Plan) -> dict[bytes, bytes]:
+    return {
+        b"fmu_sweep": json.dumps(
+            {
+                "target": target.name,
+                "digest": target.digest,
+                "stop_time": plan.stop_time,
+                "step": plan.step,
+                "tolerance": plan.tolerance,
+                "metrics": [m.text for m in plan.metrics],
+                "trajectories": plan.trajectories,
+            }
+        ).encode()
+    }
+
+
+class _Store:
+    """Rows by sample number, flushed to ``<out>.partial/`` and merged at the end."""
+
+    def __init__(self, out: Path, samples: Samples, plan: Plan, target: Target, resume: bool):
+        self.out, self.samples, self.plan = Path(out), samples, plan
+        self.schema = _schema(samples, plan).with_metadata(_metadata(target, plan))
+        self.partial = self.out.with_name(self.out.name + ".partial")
+        self.rows: dict[int, dict] = {}
+        self.pending: list[dict] = []
+        self.part = 0
+        if resume:
+            self._read_existing()
+        else:
+            shutil.rmtree(self.partial, ignore_errors=True)
+        self.partial.mkdir(parents=True, exist_ok=True)
+        self.part = len(list(self.partial.glob("part-*.parquet")))
+        self.last_flush = time.monotonic()
+
+    def _read_existing(self):
+        import pyarrow.parquet as pq
+
+        files = ([self.out] if self.out.exists() else []) + sorted(self.partial.glob("part-*.parquet"))
+        for path in files:
+            table = pq.read_table(path)
+            meta = json.loads((table.schema.metadata or {}).get(b"fmu_sweep", b"{}"))
+            mine = json.loads(self.schema.metadata[b"fmu_sweep"])
+            if meta != mine:
+                raise SampleError([f"--resume: {path} was made with other settings ({meta}), not {mine}"])
+            if table.schema.names != self.schema.names:
+                raise SampleError([f"--resume: {path} has the columns {table.schema.names}, this sweep {self.schema.names}"])
+            for row in table.to_pylist():
+                i = row["sample"]
+                if not 0 <= i < len(self.samples) or any(
+                    np.float64(row[c]).tobytes() != self.samples.values[i, k].tobytes() for k, c in enumerate(self.samples.columns)
+                ):
+                    raise SampleError([f"--resume: sample {i} in {path} has other inputs than {self.samples.row_label(i)}"])
+                self.rows[i] = row
+
+    def add(self, row: dict):
+        i = row["sample"]
+        if i in self.rows:  # a task that ran twice (its first worker died after finishing it)
+            return False
+        for k, column in enumerate(self.samples.columns):
+            row[column] = float(self.samples.values[i, k])
+        self.rows[i] = row
+        self.pending.append(row)
+        if len(self.pending) >= 256 or time.monotonic() - self.last_flush > 2.0:
+            self.flush()
+        return True
+
+    def flush(self):
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        if self.pending:
+            table = pa.Table.from_pylist(self.pending, schema=self.schema)
+            path = self.partial / f"part-{self.part:06d}.parquet"
+            pq.write_table(table, path.with_suffix(".tmp"))
+            os.replace(path.with_suffix(".tmp"), path)
+            self.part += 1
+            self.pending = []
+        self.last_flush = time.monotonic()
+
+    def finish(self):
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        self.flush()
+        rows = [self.rows[i] for i in sorted(self.rows)]
+        table = pa.Table.from_pylist(rows, schema=self.schema)
+        temporary = self.out.with_name(self.out.name + ".tmp")
+        pq.write_table(table, temporary)
+        os.replace(temporary, self.out)
+        shutil.rmtree(self.partial, ignore_errors=True)
+
+
+def _package_zip() -> str:
+    """This package as a zip, for workers of a remote cluster that do not have it."""
+    here = Path(__file__).resolve().parent
+    path = Path(tempfile.mkdtemp(prefix="fmu_sweep_upload_")) / "fmu_sweep.zip"
+    with zipfile.ZipFile(path, "w") as archive:
+        for source in sorted(here.glob("*.py")):
+            archive.write(source, f"fmu_sweep/{source.name}")
+    return str(path)
+
+
+def _crashed_row(sample: int, error: BaseException) -> dict:
+    return {
+        "sample": sample,
+        "status": "crashed",
+        "message": f"the worker process running this sample died every time it was tried (dask: {error})",
+        "t_end": math.nan,
+        "do_step_s": math.nan,
+        "wall_time_s": math.nan,
+        "worker": "",
+    }
+
+
+def _exception_row(sample: int, error: BaseException) -> dict:
+    row = _crashed_row(sample, error)
+    row.update(status="exception", message=f"{type(error).__name__}: {error}")
+    return row
+
+
+def run_sweep(
+    target: Target,
+    samples: Samples,
+    plan: Plan,
+    out: Path,
+    *,
+    serial: bool = False,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    client=None,
+    chunk_size: int | None = None,
+    resume: bool = False,
+    skip_refused: bool = False,
+    progress: bool = True,
+    on_result=None,
+) -> Report:
+    """Runs every sample not yet in ``out`` and writes ``out``; raises SampleError, before
+    any run, when a sample is refused (unless ``skip_refused``: then it is a ``refused`` row)."""
+    for metric in plan.metrics:
+        if target.resolve(metric.variable) is None:
+            raise SampleError([f"metric '{metric.text}': no variable '{metric.variable}' in {target.name}"])
+    for name in plan.trajectories:
+        if target.resolve(name) is None:
+            raise SampleError([f"trajectory '{name}': no variable of that name in {target.name}"])
+    if not (plan.step > 0 and plan.stop_time > 0 and math.isfinite(plan.stop_time)):
+        raise SampleError([f"--stop-time {plan.stop_time} and --step {plan.step} must be positive"])
+    problems = check(target, samples)
+    refused: dict[int, str] = {}
+    if problems and not skip_refused:
+        raise SampleError(problems)
+    for line in problems:
+        if "(sample " not in line:
+            raise SampleError(problems)  # a header problem refuses every row
+        refused[int(line.split("(sample ", 1)[1].split(")", 1)[0])] = line
+    store = _Store(out, samples, plan, target, resume)
+    skipped = len(store.rows)
+    for i, line in refused.items():
+        if i not in store.rows:
+            store.add({"sample": i, "status": "refused", "message": line, "t_end": math.nan,
+                       "do_step_s": math.nan, "wall_time_s": math.nan, "worker": ""})
+    todo = [i for i in range(len(samples)) if i not in store.rows]
+    started = time.perf_counter()
+    bar = _progress(len(todo), progress)
+
+    def take(row):
+        if store.add(row):
+            bar.update(1)
+            if on_result is not None:
+                on_result(row)
+
+    workers_used = 1
+    try:
+        if serial:
+            runner = Runner(target, samples.columns)
+            try:
+                for i in todo:
+                    take(runner.run(i, samples.values[i].tolist(), plan))
+            finally:
+                runner.close()
+        elif todo:
+            workers_used = _run_distributed(target, samples, plan, todo, take, workers, scheduler, client, chunk_size)
+    finally:
+        bar.close()
+        store.flush()
+    seconds = time.perf_counter() - started
+    store.finish()
+    counts: dict[str, int] = {}
+    for row in store.rows.values():
+        counts[row["status"]] = counts.get(row["status"], 0) + 1
+    return Report(Path(out), counts, len(todo), skipped, seconds, workers_used,
+                  {i: r["status"] for i, r in store.rows.items()})
+
+
+def _progress(total: int, enabled: bool):
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="run", disable=not enabled or total == 0, file=sys.stderr, smoothing=0.1)
+
+
+def _run_distributed(target, samples, plan, todo, take, workers, scheduler, client, chunk_size) -> int:
+    from distributed import Client, KilledWorker, LocalCluster, as_completed
+
+    cluster = None
+    own_client = client is None
+    if client is None:
+        if scheduler:
+            client = Client(scheduler)
+            client.upload_file(_package_zip())
+        else:
+            import logging
+
+            cluster = LocalCluster(
+                n_workers=workers or os.cpu_count() or 1,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
+            client = Client(cluster)
+    try:
+        name = f"fmu-sweep-{target.digest}-{os.getpid()}-{time.time_ns()}"
+        client.register_plugin(SweepPlugin(name, target, samples.columns, plan), name=name)
+        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+        size = chunk_size or max(1, min(20, math.ceil(len(todo) / (n_workers * 16))))
+        chunks = {}
+        futures = []
+
+        def submit(chunk, tag):
+            key = f"{name}-{tag}-{chunk[0]}-{len(chunk)}"
+            future = client.submit(
+                run_chunk, name, [(i, samples.values[i].tolist()) for i in chunk], key=key, pure=False
+            )
+            chunks[future.key] = chunk
+            return future
+
+        futures = [submit(todo[k : k + size], "chunk") for k in range(0, len(todo), size)]
+        pending = as_completed(futures)
+        for future in pending:
+            chunk = chunks[future.key]
+            try:
+                rows = future.result()
+            except KilledWorker as error:
+                if len(chunk) > 1:
+                    for i in chunk:
+                        pending.add(submit([i], "alone"))
+                else:
+                    take(_crashed_row(chunk[0], error))
+                continue
+            except Exception as error:  # noqa: BLE001 - recorded per sample, the sweep goes on
+                for i in chunk:
+                    take(_exception_row(i, error))
+                continue
+            finally:
+                future.release()
+            for row in rows:
+                take(row)
+        try:
+            client.unregister_worker_plugin(name)
+        except Exception:  # noqa: BLE001 - workers that left already dropped it
+            pass
+        return n_workers
+    finally:
+        if own_client:
+            client.close()
+        if cluster is not None:
+            cluster.close()
