@@ -223,11 +223,7 @@ class Runner:
     def _wire(self, recorded: list[str]):
         self._outputs = {}
         for name, instance in self.instances.items():
-            wanted = [out for start, out, _, _ in self.target.connections if start == name]
-            wanted += [
-                self.target.resolve(r)[1].name for r in recorded if self.target.resolve(r)[0].name == name
-            ]
-            wanted = list(dict.fromkeys(wanted))
+            wanted = list(dict.fromkeys(out for start, out, _, _ in self.target.connections if start == name))
             vrs = [instance.model.variables[n].value_reference for n in wanted]
             self._outputs[name] = (wanted, _vrs(vrs), _reals(len(vrs)))
         self._inputs = {}
@@ -238,14 +234,26 @@ class Runner:
             vrs = [instance.model.variables[inp].value_reference for _, _, inp in feeds]
             sources = [(start, self._outputs[start][0].index(out)) for start, out, _ in feeds]
             self._inputs[name] = (sources, _vrs(vrs), _reals(len(vrs)))
-        self._record = [
-            (self.target.resolve(r)[0].name, self._outputs[self.target.resolve(r)[0].name][0].index(self.target.resolve(r)[1].name))
-            for r in recorded
-        ]
+        # What is recorded is read after the exchange, so that an output with direct
+        # feedthrough (a controller's) belongs to the inputs of the same time.
+        self._recorded = []
+        per_component: dict[str, list[str]] = {}
+        for r in recorded:
+            component, variable = self.target.resolve(r)
+            per_component.setdefault(component.name, []).append(variable.name)
+        for name, names in per_component.items():
+            instance = self.instances[name]
+            vrs = [instance.model.variables[n].value_reference for n in names]
+            self._recorded.append((instance, _vrs(vrs), _reals(len(vrs))))
+        self._record_index = []
+        for r in recorded:
+            component, variable = self.target.resolve(r)
+            block = list(per_component).index(component.name)
+            self._record_index.append((block, per_component[component.name].index(variable.name)))
 
     def _read_outputs(self):
         for name, (names, vrs, values) in self._outputs.items():
-            if names:
+            if vrs:
                 instance = self.instances[name]
                 status = raw(instance.slave, "fmi2GetReal")(instance.slave.component, vrs, len(names), values)
                 if status > 1:
@@ -283,7 +291,6 @@ class Runner:
             self._exchange_settled()
             for instance in self.instances.values():
                 instance.call("exitInitializationMode")
-            self._read_outputs()
             self._take(series, 0)
             slaves = [(i, raw(i.slave, "fmi2DoStep"), i.slave.component) for i in self.instances.values()]
             h = plan.step
@@ -341,8 +348,12 @@ class Runner:
         return row
 
     def _take(self, series, k):
-        for r, (name, index) in enumerate(self._record):
-            series[r, k] = self._outputs[name][2][index]
+        for instance, vrs, values in self._recorded:
+            status = raw(instance.slave, "fmi2GetReal")(instance.slave.component, vrs, len(vrs), values)
+            if status > 1:
+                raise StepFailed("fmi2GetReal", status)
+        for r, (block, index) in enumerate(self._record_index):
+            series[r, k] = self._recorded[block][2][index]
 
     @staticmethod
     def _last_successful(instance: Instance, t: float) -> float:

@@ -5,9 +5,10 @@
   or are restarted later; each worker process builds one ``Runner`` from it on first use and
   reuses its instances through ``fmi2Reset``. Samples go out in chunks (one task each).
 - Nothing lost: a run that fails is a row with its status and the FMU's log lines. A worker
-  that dies loses its tasks to the scheduler, which runs them again elsewhere; a task whose
-  workers keep dying (dask's ``KilledWorker``) is split into one task per sample, and a sample
-  that still kills its worker is recorded as ``crashed``. Rows are kept by sample number, so
+  that dies loses its tasks to the scheduler, which runs them again elsewhere. The samples
+  of a task whose workers keep dying (dask's ``KilledWorker``) run again at the end, one at a
+  time with nothing else in flight, so that only a sample that kills its worker on its own is
+  recorded as ``crashed``. Rows are kept by sample number, so
   each sample is in the output exactly once however often a task ran.
 - Resume: finished rows are flushed as they arrive to ``<out>.partial/`` (one small Parquet
   file each batch) and merged into ``<out>`` at the end; ``resume=True`` reads both and runs
@@ -332,7 +333,6 @@ def _run_distributed(target, samples, plan, todo, take, workers, scheduler, clie
         n_workers = max(1, len(client.scheduler_info().get("workers", {})))
         size = chunk_size or max(1, min(20, math.ceil(len(todo) / (n_workers * 16))))
         chunks = {}
-        futures = []
 
         def submit(chunk, tag):
             key = f"{name}-{tag}-{chunk[0]}-{len(chunk)}"
@@ -342,27 +342,39 @@ def _run_distributed(target, samples, plan, todo, take, workers, scheduler, clie
             chunks[future.key] = chunk
             return future
 
-        futures = [submit(todo[k : k + size], "chunk") for k in range(0, len(todo), size)]
-        pending = as_completed(futures)
-        for future in pending:
-            chunk = chunks[future.key]
+        suspects: list[int] = []
+
+        def collect(future):
+            chunk = chunks.pop(future.key)
             try:
                 rows = future.result()
-            except KilledWorker as error:
-                if len(chunk) > 1:
-                    for i in chunk:
-                        pending.add(submit([i], "alone"))
-                else:
-                    take(_crashed_row(chunk[0], error))
-                continue
+            except KilledWorker:
+                suspects.extend(chunk)
+                return
             except Exception as error:  # noqa: BLE001 - recorded per sample, the sweep goes on
                 for i in chunk:
                     take(_exception_row(i, error))
-                continue
+                return
             finally:
                 future.release()
             for row in rows:
                 take(row)
+
+        for future in as_completed([submit(todo[k : k + size], "chunk") for k in range(0, len(todo), size)]):
+            collect(future)
+        # The samples of tasks whose workers kept dying, each alone on the cluster: a sample
+        # that was only queued beside the one that crashed runs now like any other.
+        for i in sorted(suspects):
+            future = submit([i], "alone")
+            try:
+                future.result()
+            except KilledWorker as error:
+                chunks.pop(future.key)
+                take(_crashed_row(i, error))
+                continue
+            except Exception:  # noqa: BLE001 - collect records it
+                pass
+            collect(future)
         try:
             client.unregister_worker_plugin(name)
         except Exception:  # noqa: BLE001 - workers that left already dropped it
