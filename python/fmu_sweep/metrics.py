@@ -3,7 +3,9 @@
 - ``final(v)``, ``max(v)``, ``min(v)``, ``max_abs(v)``, ``mean(v)``, ``rms(v)``: over the
   communication points t = 0, h, ..., T (mean and rms weight each point alike);
 - ``settling_time(v, ref, tol)``: the first communication point from which on |v - ref| <= tol
-  holds to the end of the run (0 if it always holds; NaN if it does not hold at the end).
+  holds to the end of the run (0 if it always holds; NaN if it does not hold at the end);
+  ``settling_time(v, tol)``: the same about the run's final value of v (the textbook band
+  around the value a response settles to).
 
 A metric's column in the results is its text as given. Nothing is evaluated as Python.
 """
@@ -41,7 +43,7 @@ class Metric:
             return float(values.mean())
         if self.function == "rms":
             return float(np.sqrt(np.mean(values * values)))
-        reference, tolerance = self.numbers
+        reference, tolerance = self.numbers if len(self.numbers) == 2 else (values[-1], self.numbers[0])
         outside = np.flatnonzero(~(np.abs(values - reference) <= tolerance))
         if outside.size == 0:
             return 0.0
@@ -60,10 +62,10 @@ def parse(text: str) -> Metric:
         numbers = tuple(float(n) for n in rest.split(",")[1:])
     except ValueError:
         raise ValueError(f"metric '{text}': the arguments after the variable are numbers") from None
-    wanted = 0 if function in _ONE_VARIABLE else 2
-    if len(numbers) != wanted:
-        usage = f"{function}(variable)" if wanted == 0 else "settling_time(variable, reference, tolerance)"
+    wanted = (0,) if function in _ONE_VARIABLE else (1, 2)
+    if len(numbers) not in wanted:
+        usage = f"{function}(variable)" if wanted == (0,) else "settling_time(variable, [reference,] tolerance)"
         raise ValueError(f"metric '{text}': write {usage}")
-    if function == "settling_time" and not (numbers[1] >= 0 and all(map(math.isfinite, numbers))):
+    if function == "settling_time" and not (numbers[-1] >= 0 and all(map(math.isfinite, numbers))):
         raise ValueError(f"metric '{text}': the reference is finite and the tolerance finite and >= 0")
     return Metric(text.strip(), function, variable, numbers)

@@ -168,6 +168,8 @@ class _Store:
             return False
         for k, column in enumerate(self.samples.columns):
             row[column] = float(self.samples.values[i, k])
+        for metric in self.plan.metrics:  # rows of runs that never got there
+            row.setdefault(metric.text, math.nan)
         self.rows[i] = row
         self.pending.append(row)
         if len(self.pending) >= 256 or time.monotonic() - self.last_flush > 2.0:
