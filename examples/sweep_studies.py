@@ -218,20 +218,24 @@ def pendulum_study(args, where) -> list[str]:
 
 
 def _plot_pendulum(q2, q3, success, settle, grid, path: Path):
+    """In the grid's own coordinates: the mean angle and the difference of the two rods."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(9, 6))
-    ax.scatter(q2[~success], q3[~success], s=4, c="0.8", label="not recovered")
-    points = ax.scatter(q2[success], q3[success], s=8, c=settle[success], cmap="viridis", label="recovered")
-    fig.colorbar(points, ax=ax, label="settling time [s] (|q2|, |q3| < 0.01 rad)")
-    ax.plot([0.1], [0.1], "r+", ms=12, label="the shipped loop's start")
-    ax.set_xlabel("initial q2 [rad] (rod l2 = 0.6 m)")
-    ax.set_ylabel("initial q3 [rad] (rod l3 = 0.4 m)")
-    ax.set_title("PendulumLqr: region of attraction over the initial rod angles (tau_max = 100 N)")
-    ax.legend(loc="upper left")
+    mean = ((q2 + q3) / 2).reshape(grid, grid) / DEG
+    difference = (q3 - q2).reshape(grid, grid) / DEG
+    fig, ax = plt.subplots(figsize=(9, 5.5))
+    ax.pcolormesh(mean, difference, np.where(success, np.nan, 1.0).reshape(grid, grid), cmap="Greys", vmin=0, vmax=3,
+                  shading="nearest")
+    mesh = ax.pcolormesh(mean, difference, settle.reshape(grid, grid), cmap="viridis", shading="nearest")
+    fig.colorbar(mesh, ax=ax, label="settling time [s] (|q2|, |q3| < 0.01 rad); grey: not recovered")
+    ax.plot([0.1 / DEG], [0.0], "r+", ms=12, label="the shipped loop's start, q2 = q3 = 0.1 rad")
+    ax.set_xlabel("initial mean rod angle (q2 + q3) / 2 [deg]")
+    ax.set_ylabel("initial difference q3 - q2 [deg]")
+    ax.set_title("PendulumLqr: region of attraction (cart at rest at 0, tau_max = 100 N)")
+    ax.legend(loc="upper right")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=90)

@@ -6,7 +6,9 @@ runs per second each way and their ratio, then one run's time split into the int
 work (the time inside fmi2DoStep, which includes the FMU's own bookkeeping), the host side of
 the run (reset, set-up, the master's exchange and recording, in Python over ctypes), and
 what the distribution adds per run (scheduling, transfer, idle workers: two workers' wall
-time less the runs' own time, per run).
+time less the runs' own time, per run). A last line gives the fixed cost of a sweep, measured
+as one of 2 samples: the checks before any run, extracting and instantiating the FMUs, the
+worker plugin, Parquet.
 """
 
 from __future__ import annotations
@@ -31,13 +33,13 @@ def cases():
     loop = fmu_sweep.load(ssp=SSP_DIR / "QuadrotorClosedLoop.ssp")
     yield ("QuadrotorClosedLoop (Jacobi, 2 FMUs)", loop,
            fmu_sweep.generate(loop, "lhs", [fmu_sweep.parse_vary(loop, v) for v in (
-               "quadrotor.m=+-20%", "quadrotor.beta=-1:1", "quadrotor.gamma=-1:1")], 96, seed=1),
-           Plan(2.0, 0.005, [parse_metric("max_abs(quadrotor.z)"), parse_metric("final(quadrotor.x)")]))
+               "quadrotor.m=+-20%", "quadrotor.beta=-1:1", "quadrotor.gamma=-1:1")], 160, seed=1),
+           Plan(5.0, 0.005, [parse_metric("max_abs(quadrotor.z)"), parse_metric("final(quadrotor.x)")]))
     pendulum = fmu_sweep.load(fmu=FMU_DIR / "DoubleInvertedPendulum.fmu")
     yield ("DoubleInvertedPendulum (one FMU)", pendulum,
            fmu_sweep.generate(pendulum, "lhs", [fmu_sweep.parse_vary(pendulum, v) for v in (
-               "q2=-0.5:0.5", "m1=+-20%")], 192, seed=1),
-           Plan(2.0, 0.01, [parse_metric("max_abs(q2)")]))
+               "q2=-0.5:0.5", "m1=+-20%")], 400, seed=1),
+           Plan(10.0, 0.01, [parse_metric("max_abs(q2)")]))
 
 
 def main() -> None:
@@ -64,7 +66,17 @@ def main() -> None:
             print(f"| {name} | {n} | {plan.steps} | {n / serial:.1f} | {n / distributed:.1f} | "
                   f"{serial / distributed:.2f} | {1e3 * wall:.2f} | {1e3 * do_step:.2f} | {1e3 * (wall - do_step):.2f} | "
                   f"{1e3 * extra:.2f} |")
-    print(f"\n(2 workers on {os.cpu_count()} cores; load average at the end {os.getloadavg()[0]:.1f})")
+        fixed = {}
+        for way in ("serial", "dask"):
+            small = fmu_sweep.generate(target, "lhs", [fmu_sweep.parse_vary(target, "q2=-0.5:0.5")], 2, seed=1)
+            short = Plan(plan.step, plan.step, plan.metrics)
+            begin = time.perf_counter()
+            run_sweep(target, small, short, Path(tmp) / "fixed.parquet", serial=way == "serial",
+                      client=None if way == "serial" else client, progress=False)
+            fixed[way] = time.perf_counter() - begin
+    print(f"\nFixed cost of a sweep (2 runs of one step, DoubleInvertedPendulum): {fixed['serial']:.2f} s serially, "
+          f"{fixed['dask']:.2f} s on the running cluster.")
+    print(f"(2 workers on {os.cpu_count()} cores; load average at the end {os.getloadavg()[0]:.1f})")
 
 
 if __name__ == "__main__":
