@@ -91,3 +91,18 @@ def test_metrics():
     for bad in ("max_abs(x, 1)", "settling_time(x)", "peak(x)", "max_abs(x); import os", "final(x"):
         with pytest.raises(ValueError):
             parse_metric(bad)
+
+
+def test_bounds_and_types_the_xml_declares_are_rules_of_a_sample():
+    from fmu_sweep.description import Variable
+
+    bounded = Variable("k", 0, "Real", "parameter", "fixed", "exact", 1.0, minimum=0.0, maximum=10.0)
+    assert bounded.value_rule(5.0) is None
+    assert bounded.value_rule(-1.0) == "below min=0.0 in modelDescription.xml"
+    assert bounded.value_rule(11.0) == "above max=10.0 in modelDescription.xml"
+    count = Variable("n", 1, "Integer", "parameter", "fixed", "exact", 1.0)
+    assert count.value_rule(2.5) == "Integer takes whole numbers"
+    flag = Variable("b", 2, "Boolean", "parameter", "fixed", "exact", 0.0)
+    assert flag.value_rule(2.0) == "Boolean takes 0 or 1"
+    output = Variable("y", 3, "Real", "output", "continuous", "calculated", None)
+    assert "section 2.2.7" in output.settable_rule()
