@@ -16,7 +16,9 @@
     target/venv/bin/python examples/sweep_studies.py [--count 2000] [--workers 2 | --scheduler tcp://...]
 
 Writes ``target/sweeps/*.parquet``, ``docs/img/QuadrotorMonteCarlo.png`` and
-``docs/img/PendulumRegionOfAttraction.png``, and prints the figures as Markdown.
+``docs/img/PendulumRegionOfAttraction.png``, and prints the figures as Markdown (with
+``--update-readme`` also into the README's marked sections; they take minutes, so no test
+run compares them).
 """
 
 from __future__ import annotations
@@ -256,17 +258,27 @@ def main() -> None:
     parser.add_argument("--resume", action="store_true")
     parser.add_argument("--no-progress", action="store_true")
     parser.add_argument("--only", choices=["quadrotor", "pendulum"])
+    parser.add_argument("--update-readme", action="store_true",
+                        help="write the figures into README.md's figures:sweep-monte-carlo and figures:sweep-region-of-attraction")
     args = parser.parse_args()
     args.out_dir.mkdir(parents=True, exist_ok=True)
     where = {"serial": args.serial, "workers": args.workers, "scheduler": args.scheduler}
-    lines = []
+    sections = {}
     if args.only in (None, "quadrotor"):
-        lines += quadrotor_study(args, where) + [""]
+        sections["sweep-monte-carlo"] = quadrotor_study(args, where)
     if args.only in (None, "pendulum"):
-        lines += pendulum_study(args, where)
-    text = "\n".join(lines)
+        sections["sweep-region-of-attraction"] = pendulum_study(args, where)
+    text = "\n\n".join("\n".join(lines) for lines in sections.values())
     (args.out_dir / "figures.md").write_text(text + "\n")
     print(text)
+    if args.update_readme:
+        import sys
+
+        sys.path.insert(0, str(ROOT / "tests" / "support"))
+        import readme_figures
+
+        for name, lines in sections.items():
+            readme_figures.write(name, "\n".join(lines) + "\n\n" + readme_figures.measured_label() + "\n")
 
 
 if __name__ == "__main__":

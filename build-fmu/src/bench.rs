@@ -71,5 +71,5 @@ pub fn run(update_readme: bool) -> Result<(), String> {
     let ssp_dir = target_dir().join("ssp");
     let systems: Vec<&'static crate::systems::System> = crate::systems::SYSTEMS.iter().collect();
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
-    crate::sweeps::bench(&root, &python, &fmu_dir, &ssp_dir)
+    crate::sweeps::bench(&root, &python, &fmu_dir, &ssp_dir, update_readme)
 }

@@ -32,12 +32,14 @@ pub(crate) fn install(root: &Path, python: PathBuf) -> Result<PathBuf, String> {
 }
 
 /// `tests/sweeps/bench_sweeps.py`: runs per second serially and on a LocalCluster of two
-/// worker processes, and a run's time split into integration and overhead.
+/// worker processes, and a run's time split into integration and overhead; with
+/// `update_readme` it writes them into the README's `figures:sweep-throughput`.
 pub(crate) fn bench(
     root: &Path,
     python: &Path,
     fmu_dir: &Path,
     ssp_dir: &Path,
+    update_readme: bool,
 ) -> Result<(), String> {
     println!("\nSweeps (`tests/sweeps/bench_sweeps.py`):\n");
     run_command(
@@ -45,7 +47,8 @@ pub(crate) fn bench(
             .current_dir(root)
             .env("FMU_DIR", fmu_dir)
             .env("SSP_DIR", ssp_dir)
-            .arg("tests/sweeps/bench_sweeps.py"),
+            .arg("tests/sweeps/bench_sweeps.py")
+            .args(update_readme.then_some("--update-readme")),
         "python tests/sweeps/bench_sweeps.py",
     )
 }

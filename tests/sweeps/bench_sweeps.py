@@ -14,6 +14,7 @@ worker plugin, Parquet.
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -25,6 +26,8 @@ import fmu_sweep
 from fmu_sweep import Plan, parse_metric, run_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "tests" / "support"))
+import readme_figures  # noqa: E402
 FMU_DIR = Path(os.environ.get("FMU_DIR", ROOT / "target" / "fmu"))
 SSP_DIR = Path(os.environ.get("SSP_DIR", ROOT / "target" / "ssp"))
 
@@ -45,9 +48,11 @@ def cases():
 def main() -> None:
     from distributed import Client, LocalCluster
 
-    print("| case | runs | communication steps per run | serial [runs/s] | 2 workers [runs/s] | ratio | "
+    lines = []
+    say = lines.append  # every line goes to stdout and, with --update-readme, to the README
+    say("| case | runs | communication steps per run | serial [runs/s] | 2 workers [runs/s] | ratio | "
           "one run [ms] | in fmi2DoStep [ms] | host side [ms] | distribution per run [ms] |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    say("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=50) as cluster, Client(cluster) as client, tempfile.TemporaryDirectory() as tmp:
         for name, target, samples, plan in cases():
@@ -63,7 +68,7 @@ def main() -> None:
             spread = pq.read_table(dask_out).to_pydict()
             extra = (2 * distributed - np.sum(spread["wall_time_s"])) / len(samples)
             n = len(samples)
-            print(f"| {name} | {n} | {plan.steps} | {n / serial:.1f} | {n / distributed:.1f} | "
+            say(f"| {name} | {n} | {plan.steps} | {n / serial:.1f} | {n / distributed:.1f} | "
                   f"{serial / distributed:.2f} | {1e3 * wall:.2f} | {1e3 * do_step:.2f} | {1e3 * (wall - do_step):.2f} | "
                   f"{1e3 * extra:.2f} |")
         fixed = {}
@@ -74,9 +79,16 @@ def main() -> None:
             run_sweep(target, small, short, Path(tmp) / "fixed.parquet", serial=way == "serial",
                       client=None if way == "serial" else client, progress=False)
             fixed[way] = time.perf_counter() - begin
-    print(f"\nFixed cost of a sweep (2 runs of one step, DoubleInvertedPendulum): {fixed['serial']:.2f} s serially, "
+    say("")
+    say(f"Fixed cost of a sweep (2 runs of one step, DoubleInvertedPendulum): {fixed['serial']:.2f} s serially, "
           f"{fixed['dask']:.2f} s on the running cluster.")
-    print(f"(2 workers on {os.cpu_count()} cores; load average at the end {os.getloadavg()[0]:.1f})")
+    say("")
+    say(f"2 workers on {os.cpu_count()} cores; load average at the end {os.getloadavg()[0]:.1f}. "
+          + readme_figures.measured_label())
+    text = "\n".join(lines) + "\n"
+    sys.stdout.write(text)
+    if "--update-readme" in sys.argv[1:]:
+        readme_figures.write("sweep-throughput", text)
 
 
 if __name__ == "__main__":
