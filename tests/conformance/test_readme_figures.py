@@ -43,6 +43,8 @@ def test_a_changed_figure_in_a_section_is_found_and_a_rewrite_keeps_the_rest_of_
 def test_every_generated_section_of_the_readme_has_a_writer():
     """A section nothing writes would go stale silently."""
     written = {"accuracy", "accuracy-ratios", "accuracy-wall-times", "closed-loops", "robustness",
-               "robustness-measured", "fuzzing"}
+               "robustness-measured", "fuzzing",
+               # examples/sweep_studies.py --update-readme, cargo xtask bench --update-readme
+               "sweep-monte-carlo", "sweep-region-of-attraction", "sweep-throughput"}
     present = set(readme_figures.sections(readme_figures.README.read_text()))
     assert present == written, f"sections without a writer: {present - written}; missing: {written - present}"
