@@ -54,7 +54,7 @@ class Report:
         counts = ", ".join(f"{n} {s}" for s, n in sorted(self.counts.items()))
         rate = self.ran / self.seconds if self.seconds > 0 else math.inf
         return (
-            f"{self.out}: {sum(self.counts.values())} samples ({counts}); ran {self.ran} in "
+            f"{self.out.name}: {sum(self.counts.values())} samples ({counts}); ran {self.ran} in "
             f"{self.seconds:.1f} s on {self.workers} worker(s) ({rate:.1f} runs/s), {self.skipped} already done"
         )
 

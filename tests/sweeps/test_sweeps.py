@@ -123,8 +123,9 @@ def test_a_worker_killed_in_the_middle_of_a_sweep_loses_no_sample(pendulum_loop,
     try:
         report = run_sweep(pendulum_loop, samples, PLAN, tmp_path / "dask.parquet", client=client,
                            chunk_size=1, progress=False, on_result=kill_the_other_worker)
-        client.wait_for_workers(2, timeout=60)
-        assert killed and killed[0] not in client.run(os.getpid).values(), "the worker died (the nanny made a new one)"
+        # The killed process is no worker any more (its nanny starts a new one, which may take
+        # a while on a loaded machine: nothing here waits for it).
+        assert killed and killed[0] not in client.run(os.getpid).values(), "the worker died"
     finally:
         client.close()
     rows = table(tmp_path / "dask.parquet")
@@ -161,7 +162,6 @@ def test_a_sample_that_kills_every_worker_it_runs_on_is_recorded_as_crashed(pend
                                chunk_size=2, progress=False)
         finally:
             client.unregister_worker_plugin(Poison.name)
-            client.wait_for_workers(2, timeout=60)
     rows = table(tmp_path / "out.parquet")
     assert rows["sample"] == list(range(8))
     assert report.counts == {"ok": 7, "crashed": 1}
