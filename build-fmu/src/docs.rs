@@ -1,7 +1,12 @@
-//! `documentation/index.html` of an FMU: the model's equations, variable table, default
-//! parameters and their source, all from the declaration; every variable's row, the
-//! runtime's parameters too, from [`Variable`].
+//! `documentation/index.html` of an FMU: the model's summary, a table of its variables with
+//! their units, its equations (preformatted, as the model source writes them), the source of
+//! its default parameters and how `fmi2DoStep` integrates, all from the declaration. One
+//! self-contained page: its style sheet is inline and it loads nothing, so it reads the same
+//! offline, from the unzipped FMU or inside a tool.
+//! Every variable's row, the runtime's parameters too, comes from [`Variable`]; the list of
+//! the C functions the binary exports from fmu-core's table of them.
 
+use fmu_core::fmi2_api::{c_prototype, SIGNATURES};
 use fmu_core::solver::settings::{FIXED_STEP, SOLVER};
 use fmu_core::solver::{MAX_INTERNAL_STEPS, MIN_RELATIVE_TOLERANCE};
 use fmu_core::variables::{Start, Type, Variable};
@@ -18,6 +23,28 @@ fn number(value: f64) -> String {
     format!("{value}")
 }
 
+/// The unit as the table shows it: its name, and the display unit a host may offer.
+fn unit_text(unit: &fmu_core::declaration::Unit) -> String {
+    match unit.display_units.first() {
+        Some(display) => format!("{} (shown in {})", unit.name, display.name),
+        None if unit.name == "1" => "1 (dimensionless)".to_string(),
+        None => unit.name.to_string(),
+    }
+}
+
+/// Inline, so that the page needs nothing beside itself.
+const STYLE: &str =
+    "body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,sans-serif;max-width:72em;\
+margin:2em auto;padding:0 1em;line-height:1.5;color:#1d2329}\
+h1{border-bottom:2px solid #2f6f9f;padding-bottom:.2em}h2{margin-top:1.8em;color:#2f6f9f}\
+table{border-collapse:collapse;width:100%;font-size:.95em}\
+th,td{border:1px solid #c8d1d9;padding:.35em .6em;text-align:left;vertical-align:top}\
+th{background:#e8eff5}tbody tr:nth-child(even){background:#f6f8fa}\
+td.number{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\
+code,pre{font-family:ui-monospace,'SFMono-Regular',Menlo,Consolas,monospace}\
+pre{background:#f6f8fa;border:1px solid #c8d1d9;padding:1em;overflow-x:auto;line-height:1.4}\
+.summary{font-size:1.05em}.note{color:#57606a}";
+
 pub fn index_html(decl: &ModelDeclaration) -> String {
     let mut rows = String::new();
     let mut row = |name: &str,
@@ -27,7 +54,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
                    start: String,
                    description: &str| {
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{vr}</td><td>{causality}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{causality}</td><td>{}</td><td class=\"number\">{}</td><td>{}</td><td class=\"number\">{vr}</td></tr>\n",
             escape(name),
             escape(unit),
             escape(&start),
@@ -57,7 +84,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
             &v.name.to_string(),
             v.value_reference,
             &v.documented_role(),
-            v.unit().map_or("", |u| u.name),
+            &v.unit().map_or(String::new(), |u| unit_text(&u)),
             start,
             &description,
         );
@@ -77,12 +104,21 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
         .collect();
     let e = decl.default_experiment;
     format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{name}</title></head>\n<body>\n\
-         <h1>{name}</h1>\n<p>{summary}</p>\n<h2>Equations</h2>\n<pre>{equations}</pre>\n\
-         <h2>Variables</h2>\n<p>SI units throughout. Value references are stable across versions.</p>\n\
-         <table border=\"1\">\n<tr><th>name</th><th>value reference</th><th>causality</th><th>unit</th><th>start / default</th><th>description</th></tr>\n\
-         {rows}</table>\n<h2>Default parameters</h2>\n<p>{source}</p>\n\
-         <h2>Simulation</h2>\n<p>Default experiment: {start} s to {stop} s, communication step {step} s, tolerance {tolerance}.</p>\n\
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>{name}: FMI 2.0 FMU</title>\n<style>{style}</style>\n</head>\n<body>\n\
+         <h1>{name}</h1>\n<p class=\"summary\">{summary}</p>\n\
+         <p class=\"note\">An FMI 2.0 FMU for Model Exchange and Co-Simulation in one binary. This page describes \
+         the variables, the equations behind them and how the FMU integrates them.</p>\n\
+         <h2 id=\"variables-heading\">Variables</h2>\n\
+         <p>SI units throughout; where a unit reads \"shown in\", a host that offers display units may show the variable in that unit. Value references are \
+         stable across versions.</p>\n\
+         <table id=\"variables\">\n<thead><tr><th>name</th><th>causality</th><th>unit</th><th>start / default</th>\
+         <th>description</th><th>value reference</th></tr></thead>\n<tbody>\n{rows}</tbody>\n</table>\n\
+         <h2>Equations</h2>\n<pre id=\"equations\">{equations}</pre>\n\
+         <h2>Default parameters</h2>\n<p>{source}</p>\n\
+         <h2 id=\"solver\">Solver</h2>\n\
+         <p>Default experiment: {start} s to {stop} s, communication step {step} s, tolerance {tolerance}.</p>\n\
          <p>Inside <code>fmi2DoStep</code> the states are integrated by the method the parameter <code>{solver_name}</code> \
          (value reference {solver_vr}, fmi2SetInteger) selects, before initialization ends:</p>\n<ul>\n{methods}</ul>\n\
          <p>The adaptive methods keep each step's local error of state i below rtol (nominal_i + |x_i|) in the RMS norm, \
@@ -93,10 +129,12 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
          <p>A step that cannot be completed (a non-finite state or derivative, a step size too small to advance time, \
          or more than {max_steps} internal steps in one call) returns fmi2Discard: the instance keeps its last accepted \
          state and time, which fmi2GetRealStatus(fmi2LastSuccessfulTime) reports, and is in state stepFailed.</p>\n\
+         <h2>Interfaces</h2>\n\
          <p>The same binary is a Model Exchange FMU (the host integrates; no events). Both interfaces give exact \
          directional derivatives (dual numbers through the same equations), FMU states that can be saved, restored and \
          serialized, and, in Co-Simulation, input derivatives of orders 1 and 2 and output derivatives of orders 1 and 2.</p>\n\
-         </body>\n</html>\n",
+         {functions}</body>\n</html>\n",
+        style = STYLE,
         name = escape(decl.name),
         summary = escape(decl.documentation.summary),
         equations = escape(decl.documentation.equations),
@@ -112,5 +150,30 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
         fixed_step = FIXED_STEP.start,
         min_rtol = MIN_RELATIVE_TOLERANCE,
         max_steps = MAX_INTERNAL_STEPS,
+        functions = c_functions_html(),
     )
+}
+
+/// The 44 C functions the binary exports, by group, as their prototypes (from fmu-core's
+/// table, the one `export_fmi2!` writes them from).
+fn c_functions_html() -> String {
+    let mut out = String::from(
+        "<h2>C functions</h2>\n<p>The binary exports the 44 functions of FMI 2.0 \
+         (<code>fmi2Functions.h</code>), with these prototypes:</p>\n",
+    );
+    let mut group = None;
+    for signature in SIGNATURES {
+        let title = signature.group.title();
+        if group != Some(title) {
+            if group.is_some() {
+                out.push_str("</pre>\n");
+            }
+            out.push_str(&format!("<h3>{title}</h3>\n<pre>"));
+            group = Some(title);
+        }
+        out.push_str(&escape(&c_prototype(signature)));
+        out.push('\n');
+    }
+    out.push_str("</pre>\n");
+    out
 }

@@ -14,12 +14,12 @@ use std::marker::PhantomData;
 use std::path::PathBuf;
 
 use crate::c_types::Status;
+use crate::call_sequence::{InstanceState, Interface};
 use crate::declaration::{ModelDeclaration, Slot};
 use crate::derivatives::{Duals, InputPolynomials};
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::solver::{Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
-use crate::states::{InstanceState, Interface};
 use crate::variables::{places, runtime_enumeration, runtime_real, Phase, Place, Variable};
 
 /// A failed call: the status to return and the one line that says why.

@@ -12,6 +12,7 @@
 
 use std::fmt;
 
+use crate::call_sequence::{InstanceState, Interface};
 use crate::declaration::{
     Enumeration, EnumerationType, Initial, ModelDeclaration, Real, Rule, Slot, Unit,
 };
@@ -19,7 +20,6 @@ use crate::solver::settings::{
     RuntimeEnumeration, RuntimeReal, FIRST_RESERVED_VALUE_REFERENCE, RUNTIME_ENUMERATIONS,
     RUNTIME_REALS,
 };
-use crate::states::{InstanceState, Interface};
 
 /// Where a variable's value lives: in the model's values, or among the runtime's parameters
 /// (an index into [`RUNTIME_ENUMERATIONS`] or [`RUNTIME_REALS`]).

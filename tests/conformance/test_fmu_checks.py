@@ -17,6 +17,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import hosts
+from fmi2_ctypes import PROTOTYPES
 import reference as pendulum_reference
 import reference_manipulator
 import reference_quadrotor
@@ -154,12 +155,14 @@ def test_documentation_states_equations_variables_with_units_defaults_and_their_
     for variable in description.modelVariables:
         row = rows.get(variable.name.replace("&", "&amp;"))
         assert row is not None, f"variable {variable.name} is missing from the table"
-        # An Enumeration (the runtime's solver) has no unit: an empty cell.
+        cells = re.findall(r"<td[^>]*>(.*?)</td>", row)
+        # An Enumeration (the runtime's solver) has no unit: an empty cell. A unit with a
+        # display unit reads "rad (shown in deg)".
         unit = variable.unit or ""
-        assert f"<td>{unit}</td>" in row, f"{variable.name}: unit {variable.unit} not in {row}"
+        assert cells[2].split(" (")[0] == unit, f"{variable.name}: unit {variable.unit} not in {row}"
         if variable.causality == "parameter":
             # The XML and the table print a number the same way.
-            assert f"<td>{variable.start}</td>" in row, f"default of {variable.name} ({variable.start}) not in {row}"
+            assert cells[3] == str(variable.start), f"default of {variable.name} ({variable.start}) not in {row}"
 
 
 # --------------------------------------------------------------------------
@@ -236,3 +239,13 @@ def test_libcosim_steps_without_error_log_lines_to_the_reference_state(fmu_path,
     error = {n: abs(final[vr[n]] - value) for n, value in expected.items()}
     assert max(error.values()) <= 1e-5, "libcosim's final state differs from the reference: " + ", ".join(
         f"{n} {e:.2e}" for n, e in error.items())
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_documentation_lists_the_44_c_functions_with_the_official_argument_count(unpacked_fmu, model):
+    html = (unpacked_fmu(model) / "documentation/index.html").read_text(encoding="utf-8")
+    listed = dict(re.findall(r"^[^\n(]*?\b(fmi2\w+)\(([^)]*)\);$", html, flags=re.M))
+    assert sorted(listed) == sorted(hosts.FMI2_FUNCTIONS), "the documentation lists other functions than fmi2FunctionTypes.h"
+    for name, (_, argtypes) in PROTOTYPES.items():
+        arguments = [] if listed[name] == "void" else listed[name].split(", ")
+        assert len(arguments) == len(argtypes), f"{name}({listed[name]}) vs {len(argtypes)} arguments in the header"
