@@ -33,6 +33,7 @@ mod header_check;
 mod models;
 mod package;
 mod ssp;
+mod sweeps;
 mod systems;
 mod test_runner;
 
