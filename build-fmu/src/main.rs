@@ -9,9 +9,11 @@
 //! - `fuzz [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, a bounded run each.
 //! - `test [--update-readme] [PYTEST ARGS]`: every test of the project: the crates' unit
 //!   tests, then the packaged FMUs and systems through third-party hosts in a Python virtual
-//!   environment it creates itself, then a bounded fuzzing run. A full run (no pytest
+//!   environment it creates itself (after the check of the exported signatures against the
+//!   official FMI 2.0 headers, `header_check.rs`), then a bounded fuzzing run. A full run (no pytest
 //!   arguments) fails when the README's generated figures differ from its own;
 //!   `--update-readme` rewrites them instead.
+//! - `check-headers`: that check alone.
 //! - `bench [--update-readme]`: accuracy per cost of the solvers inside `fmi2DoStep` against
 //!   scipy, the time of one `fmi2DoStep`, and what an instance costs a native host (`.so`
 //!   size, fmi2Instantiate + fmi2FreeInstance, first-instance RSS); prints tables, asserts
@@ -23,6 +25,7 @@ mod bench_instantiate;
 mod docs;
 mod elf;
 mod fuzz;
+mod header_check;
 mod models;
 mod package;
 mod ssp;
@@ -38,7 +41,8 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
   package-systems [--system NAME] [--out DIR]  the closed loops' FMUs, then target/ssp/<System>.ssp and\n\
                                             target/ssp/<System>/OspSystemStructure.xml\n\
   update-model-descriptions                 rewrite modelDescription/*.xml from the declarations\n\
-  fuzz [--seconds N] [TARGET...]            run the fuzz targets of fuzz/ for N s each (default 10)\n\
+  fuzz [--seconds N] [TARGET...]            run the fuzz targets of tests/fuzz/ for N s each (default 10)\n\
+  check-headers                             compile the exported C signatures against the official FMI 2.0 headers\n\
   test [--update-readme] [PYTEST ARGS]      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos);\n\
                                             a full run compares the README's generated figures, --update-readme rewrites them\n\
   bench [--update-readme]                   solver accuracy per cost against scipy, ns per fmi2DoStep, instantiate/free and .so size\n\
@@ -176,6 +180,9 @@ fn run(args: &[String]) -> Result<(), String> {
                 .cloned()
                 .collect();
             test_runner::run(&pytest_args, update_readme)
+        }
+        Some("check-headers") => {
+            header_check::run(&test_runner::python_environment(&package::workspace_root())?)
         }
         Some("bench") => match &args[1..] {
             [] => bench::run(false),
