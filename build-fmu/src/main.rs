@@ -40,7 +40,7 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
   package-fmus --test-models [--out DIR]    the test-only models, into target/fmu-test/\n\
   package-systems [--system NAME] [--out DIR]  the closed loops' FMUs, then target/ssp/<System>.ssp and\n\
                                             target/ssp/<System>/OspSystemStructure.xml\n\
-  update-model-descriptions                 rewrite modelDescription/*.xml from the declarations\n\
+  update-model-descriptions                 rewrite modelDescription/*.xml and fmi3/*.xml from the declarations\n\
   fuzz [--seconds N] [TARGET...]            run the fuzz targets of tests/fuzz/ for N s each (default 10)\n\
   check-headers                             compile the exported C signatures against the official FMI 2.0 headers\n\
   test [--update-readme] [PYTEST ARGS]      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos);\n\
@@ -95,6 +95,12 @@ fn update_model_descriptions() -> Result<(), String> {
     for model in models::MODELS {
         let path = dir.join(format!("{}.xml", model.name()));
         std::fs::write(&path, (model.model_description)().0)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
+        let fmi3 = dir.join("fmi3");
+        std::fs::create_dir_all(&fmi3).map_err(|e| e.to_string())?;
+        let path = fmi3.join(format!("{}.xml", model.name()));
+        std::fs::write(&path, (model.model_description_fmi3)())
             .map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {}", path.display());
     }

@@ -8,6 +8,8 @@ pub struct Entry {
     pub declaration: ModelDeclaration,
     /// The model's modelDescription.xml and its GUID.
     pub model_description: fn() -> (String, String),
+    /// The model's FMI 3.0 modelDescription.xml, from the same declaration.
+    pub model_description_fmi3: fn() -> String,
 }
 
 const fn entry<M: Model>(package: &'static str) -> Entry {
@@ -15,6 +17,7 @@ const fn entry<M: Model>(package: &'static str) -> Entry {
         package,
         declaration: M::DECLARATION,
         model_description: fmu_describe::model_description::<M>,
+        model_description_fmi3: fmu_describe::model_description_fmi3::<M>,
     }
 }
 

@@ -1,7 +1,9 @@
 //! `cargo xtask package-fmus`: builds each model's cdylib in release mode and zips it with its
 //! generated modelDescription.xml and documentation into `<out>/<ModelName>.fmu`. Entries are
-//! sorted and carry a fixed timestamp, so two runs give byte-identical archives. A library
-//! that does not export the 44 FMI 2.0 functions as a host needs them is refused.
+//! sorted and carry a fixed timestamp, so two runs give byte-identical archives. The same
+//! library, which exports both standards' functions, also goes into the FMI 3.0 FMU
+//! `<out>/fmi3/<ModelName>.fmu` with the FMI 3.0 description. A library that does not export
+//! the 44 FMI 2.0 functions and the 75 FMI 3.0 functions as a host needs them is refused.
 
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
@@ -63,6 +65,26 @@ pub fn fmu_bytes(model: &Entry, library: &[u8]) -> Result<Vec<u8>, String> {
     zip_archive(files)
 }
 
+/// The bytes of the FMI 3.0 .fmu archive of one model: the same library, under FMI 3.0's
+/// platform folder `binaries/x86_64-linux/`.
+pub fn fmu3_bytes(model: &Entry, library: &[u8]) -> Result<Vec<u8>, String> {
+    let files: Vec<(String, Vec<u8>)> = vec![
+        (
+            "modelDescription.xml".to_string(),
+            (model.model_description_fmi3)().into_bytes(),
+        ),
+        (
+            format!("binaries/x86_64-linux/{}.so", model.name()),
+            library.to_vec(),
+        ),
+        (
+            "documentation/index.html".to_string(),
+            docs::index_html(&model.declaration).into_bytes(),
+        ),
+    ];
+    zip_archive(files)
+}
+
 /// A zip archive of the files, sorted by name, with a fixed timestamp: the same files always
 /// give the same bytes. Shared libraries are executable.
 pub fn zip_archive(mut files: Vec<(String, Vec<u8>)>) -> Result<Vec<u8>, String> {
@@ -91,6 +113,14 @@ pub fn fmi2_function_names() -> Vec<&'static str> {
         .collect()
 }
 
+/// The 75 FMI 3.0 functions every FMU binary exports too, from fmu-core's FMI 3.0 table.
+pub fn fmi3_function_names() -> Vec<&'static str> {
+    fmu_core::fmi3_api::SIGNATURES
+        .iter()
+        .map(|s| s.name)
+        .collect()
+}
+
 pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, String> {
     for model in models {
         model
@@ -108,7 +138,9 @@ pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, St
             .map_err(|e| format!("cannot read {}: {e}", library_path.display()))?;
         let report =
             elf::report(&library).map_err(|e| format!("{}: {e}", library_path.display()))?;
-        elf::check_exports(&library, &fmi2_function_names()).map_err(|e| {
+        let mut needed = fmi2_function_names();
+        needed.extend(fmi3_function_names());
+        elf::check_exports(&library, &needed).map_err(|e| {
             format!(
                 "{} is not an FMU binary of {}: {e}",
                 library_path.display(),
@@ -126,6 +158,13 @@ pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, St
             report.newest_glibc.as_deref().unwrap_or("none")
         );
         written.push(path);
+        let fmi3 = out.join("fmi3");
+        std::fs::create_dir_all(&fmi3)
+            .map_err(|e| format!("cannot create {}: {e}", fmi3.display()))?;
+        let path = fmi3.join(format!("{}.fmu", model.name()));
+        std::fs::write(&path, fmu3_bytes(model, &library)?)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        println!("wrote {} (FMI 3.0)", path.display());
     }
     Ok(written)
 }

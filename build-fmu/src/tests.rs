@@ -19,6 +19,25 @@ fn generated_model_descriptions_equal_the_checked_in_copies() {
 }
 
 #[test]
+fn generated_fmi3_model_descriptions_equal_the_checked_in_copies() {
+    for model in MODELS {
+        let path = workspace_root()
+            .join("modelDescription/fmi3")
+            .join(format!("{}.xml", model.name()));
+        let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
+        let generated = (model.model_description_fmi3)();
+        assert!(
+            checked_in == generated,
+            "{} differs from what the declaration generates; if the interface change is intended, run \
+             `cargo xtask update-model-descriptions` and commit the result",
+            path.display()
+        );
+        let (_, guid) = (model.model_description)();
+        assert!(generated.contains(&format!("instantiationToken=\"{guid}\"")));
+    }
+}
+
+#[test]
 fn packaging_twice_gives_byte_identical_archives() {
     let library = b"\x7fELF stand-in bytes".to_vec();
     for model in MODELS {

@@ -110,3 +110,59 @@ pub struct fmi2EventInfo {
     pub next_event_time_defined: fmi2Boolean,
     pub next_event_time: fmi2Real,
 }
+
+// The C types of the FMI 3.0 headers (fmi3PlatformTypes.h, fmi3FunctionTypes.h), as fmpy
+// 0.3.32 ships them. `fmi3Boolean` is C `bool`, one byte; it is read as a byte (any non-zero
+// value is true) so that a host's stray byte is never undefined behaviour in Rust.
+pub type fmi3Instance = *mut c_void;
+pub type fmi3InstanceEnvironment = *mut c_void;
+pub type fmi3FMUState = *mut c_void;
+pub type fmi3ValueReference = u32;
+pub type fmi3Float32 = f32;
+pub type fmi3Float64 = f64;
+pub type fmi3Int8 = i8;
+pub type fmi3UInt8 = u8;
+pub type fmi3Int16 = i16;
+pub type fmi3UInt16 = u16;
+pub type fmi3Int32 = i32;
+pub type fmi3UInt32 = u32;
+pub type fmi3Int64 = i64;
+pub type fmi3UInt64 = u64;
+pub type fmi3Boolean = u8;
+pub type fmi3Char = c_char;
+pub type fmi3String = *const c_char;
+pub type fmi3Byte = u8;
+pub type fmi3Binary = *const u8;
+pub type fmi3Clock = u8;
+/// `fmi3Status` (a C enum with the numbers of [`Status`], without `Pending`).
+pub type fmi3Status = c_int;
+/// `fmi3DependencyKind` (a C enum).
+pub type fmi3DependencyKind = c_int;
+/// `fmi3IntervalQualifier` (a C enum).
+pub type fmi3IntervalQualifier = c_int;
+
+pub const FMI3_TRUE: fmi3Boolean = 1;
+pub const FMI3_FALSE: fmi3Boolean = 0;
+
+/// `fmi3LogMessageCallback`: the message is plain text, not a printf format.
+pub type fmi3LogMessageCallback =
+    Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;
+/// `fmi3IntermediateUpdateCallback` (never called: `providesIntermediateUpdate="false"`).
+pub type fmi3IntermediateUpdateCallback = Option<
+    unsafe extern "C" fn(
+        fmi3InstanceEnvironment,
+        fmi3Float64,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        fmi3Boolean,
+        *mut fmi3Boolean,
+        *mut fmi3Float64,
+    ),
+>;
+/// `fmi3ClockUpdateCallback` (Scheduled Execution, refused).
+pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;
+/// `fmi3LockPreemptionCallback` (Scheduled Execution, refused).
+pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
+/// `fmi3UnlockPreemptionCallback` (Scheduled Execution, refused).
+pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;

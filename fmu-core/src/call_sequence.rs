@@ -68,7 +68,7 @@ impl InstanceState {
         InstanceState::Fatal,
     ];
 
-    const fn bit(self) -> u16 {
+    pub(crate) const fn bit(self) -> u16 {
         1 << self as u16
     }
 
@@ -86,6 +86,43 @@ impl InstanceState {
             InstanceState::Error => "error",
             InstanceState::Fatal => "fatal",
         }
+    }
+}
+
+/// Which standard's C API an instance was created through: its functions are the only ones
+/// it answers (an FMI 2.0 instance given to an `fmi3` function is refused, and the reverse).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
+}
+
+impl Standard {
+    pub fn name(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "FMI 2.0",
+            Standard::Fmi3 => "FMI 3.0",
+        }
+    }
+}
+
+/// A function of a C API with a call-sequence table: FMI 2.0's [`Function`] or FMI 3.0's
+/// [`crate::call_sequence_fmi3::Function`]. The boundary ([`crate::ffi`]) checks every call
+/// through this trait, so both standards share one mechanism.
+pub trait ApiFunction: Copy {
+    const STANDARD: Standard;
+    fn c_name(self) -> &'static str;
+    /// The states in which the function may be called on an instance of `interface`.
+    fn allowed_mask(self, interface: Interface) -> u16;
+}
+
+impl ApiFunction for Function {
+    const STANDARD: Standard = Standard::Fmi2;
+    fn c_name(self) -> &'static str {
+        Function::c_name(self)
+    }
+    fn allowed_mask(self, interface: Interface) -> u16 {
+        allowed_mask(interface, self)
     }
 }
 

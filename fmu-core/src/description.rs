@@ -44,6 +44,10 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     completed_integrator_step_not_needed: true,
 };
 
+/// FMI 3.0's independent variable `time` (`causality="independent"`): its value reference,
+/// among the runtime's (from 1000000000 up). FMI 2.0 descriptions do not list it.
+pub const TIME_VALUE_REFERENCE: u32 = 1_000_000_002;
+
 /// The `generationTool` attribute.
 pub const GENERATION_TOOL: &str = concat!("fmu-core ", env!("CARGO_PKG_VERSION"));
 

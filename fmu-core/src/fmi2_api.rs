@@ -256,6 +256,8 @@ pub enum Group {
     ModelExchange,
     /// Co-Simulation only (§4.2).
     CoSimulation,
+    /// FMI 3.0 Scheduled Execution only (refused by this runtime).
+    ScheduledExecution,
 }
 
 impl Group {
@@ -264,6 +266,7 @@ impl Group {
             Group::WithoutInstance | Group::Common => "Common functions",
             Group::ModelExchange => "Model Exchange",
             Group::CoSimulation => "Co-Simulation",
+            Group::ScheduledExecution => "Scheduled Execution",
         }
     }
 }

@@ -14,7 +14,7 @@ use std::marker::PhantomData;
 use std::path::PathBuf;
 
 use crate::c_types::Status;
-use crate::call_sequence::{InstanceState, Interface};
+use crate::call_sequence::{InstanceState, Interface, Standard};
 use crate::declaration::{ModelDeclaration, Slot};
 use crate::derivatives::{Duals, InputPolynomials};
 use crate::logging::{Category, Logger};
@@ -112,6 +112,8 @@ pub struct Instance<M: Model> {
     pub logger: Logger,
     /// Model Exchange or Co-Simulation, fixed at instantiation.
     pub interface: Interface,
+    /// The C API it was created through (FMI 2.0 or 3.0), fixed at instantiation.
+    pub standard: Standard,
     /// The model's GUID, which its FMU states carry.
     guid: String,
     pub state: InstanceState,
@@ -147,6 +149,7 @@ impl<M: Model> Instance<M> {
         Instance {
             logger,
             interface: Interface::CoSimulation,
+            standard: Standard::Fmi2,
             guid: String::new(),
             state: InstanceState::Instantiated,
             resource_location,
@@ -168,6 +171,12 @@ impl<M: Model> Instance<M> {
     /// The same instance for another interface (a new instance is a Co-Simulation slave).
     pub fn for_interface(mut self, interface: Interface) -> Instance<M> {
         self.interface = interface;
+        self
+    }
+
+    /// The same instance for the functions of another standard (a new instance is FMI 2.0's).
+    pub fn for_standard(mut self, standard: Standard) -> Instance<M> {
+        self.standard = standard;
         self
     }
 

@@ -13,11 +13,14 @@
 
 pub mod c_types;
 pub mod call_sequence;
+pub mod call_sequence_fmi3;
 pub mod declaration;
 pub mod derivatives;
 pub mod description;
 pub mod ffi;
+pub mod ffi3;
 pub mod fmi2_api;
+pub mod fmi3_api;
 pub mod fmu_state;
 pub mod instance;
 pub mod lagrangian;

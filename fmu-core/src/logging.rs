@@ -3,7 +3,9 @@
 
 use std::ffi::CString;
 
-use crate::c_types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String, Status};
+use crate::c_types::{
+    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String, fmi3LogMessageCallback, Status,
+};
 
 /// `<LogCategories>`: name and description, in the order of the XML.
 pub const CATEGORIES: [(&str, &str); 7] = [
@@ -48,8 +50,16 @@ impl Category {
 const LOG_ALL: usize = 6;
 
 /// The host's logger and what it wants to hear.
+/// The host's logging function: FMI 2.0's (instance name, printf format) or FMI 3.0's
+/// (`logMessage`: plain text, no instance name).
+#[derive(Clone, Copy)]
+enum Callback {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(fmi3LogMessageCallback),
+}
+
 pub struct Logger {
-    callback: fmi2CallbackLogger,
+    callback: Callback,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
     /// One flag per entry of [`CATEGORIES`].
@@ -79,7 +89,24 @@ impl Logger {
         logging_on: bool,
     ) -> Logger {
         let mut logger = Logger {
-            callback,
+            callback: Callback::Fmi2(callback),
+            environment,
+            instance_name,
+            enabled: [false; CATEGORIES.len()],
+        };
+        logger.set_all(logging_on);
+        logger
+    }
+
+    /// The logger of an FMI 3.0 instance: `logMessage` and the host's `instanceEnvironment`.
+    pub fn fmi3(
+        callback: fmi3LogMessageCallback,
+        environment: fmi2ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Logger {
+        let mut logger = Logger {
+            callback: Callback::Fmi3(callback),
             environment,
             instance_name,
             enabled: [false; CATEGORIES.len()],
@@ -126,10 +153,29 @@ impl Logger {
     }
 
     fn send(&self, status: Status, category: Category, message: &str) {
+        let callback = match self.callback {
+            Callback::Fmi2(callback) => callback,
+            Callback::Fmi3(None) => return,
+            Callback::Fmi3(Some(callback)) => {
+                // FMI 3.0: plain text (no printf escapes), interior NULs dropped.
+                let text = CString::new(message.replace('\0', "")).unwrap_or_default();
+                let category = CString::new(category.name()).unwrap_or_default();
+                // SAFETY: the host's logMessage; both strings live until it returns.
+                unsafe {
+                    callback(
+                        self.environment,
+                        status as i32,
+                        category.as_ptr(),
+                        text.as_ptr(),
+                    )
+                };
+                return;
+            }
+        };
         // SAFETY: the instance name is a NUL-terminated string this logger owns.
         unsafe {
             send(
-                self.callback,
+                callback,
                 self.environment,
                 self.instance_name.as_ptr(),
                 status,
@@ -141,8 +187,15 @@ impl Logger {
 
     /// The host's callback, its `componentEnvironment` and the instance name (valid as long
     /// as this logger lives), for the header of a marked pointer.
-    pub fn raw_parts(&self) -> (fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String) {
-        (self.callback, self.environment, self.instance_name.as_ptr())
+    /// An FMI 3.0 logger has no such parts: `None` (a foreign-instance refusal is then not
+    /// logged through it).
+    pub fn raw_parts(&self) -> Option<(fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String)> {
+        match self.callback {
+            Callback::Fmi2(callback) => {
+                Some((callback, self.environment, self.instance_name.as_ptr()))
+            }
+            Callback::Fmi3(_) => None,
+        }
     }
 }
 

@@ -321,7 +321,7 @@ mod tests {
                 Err(Refusal::Unmarked)
             ));
             let logger = quiet();
-            let raw = Marked::into_raw(Marked::new(theirs, Some(logger.raw_parts()), 7u32));
+            let raw = Marked::into_raw(Marked::new(theirs, logger.raw_parts(), 7u32));
             match Marked::<u32>::from_raw(raw, ours) {
                 Err(refusal @ Refusal::OtherModel(_)) => {
                     let text = refusal.describe(raw, ours);

@@ -556,6 +556,7 @@ fn instances_are_independent() {
 
 // The test binary exports the oscillator's entry points, as a model crate does.
 crate::export_fmi2!(Oscillator);
+crate::export_fmi3!(Oscillator);
 
 #[test]
 fn debug_logging_filters_by_declared_category() {

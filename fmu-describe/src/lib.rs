@@ -7,11 +7,14 @@
 //! - [`xml`]: the `modelDescription.xml` writer; every variable's attributes come from
 //!   [`fmu_core::variables::Variable`], the GUID is the library's compile-time constant
 //!   [`fmu_core::guid`].
+//! - [`xml3`]: the FMI 3.0 `modelDescription.xml` from the same declaration and structure.
 
 pub mod structure;
 pub mod xml;
+pub mod xml3;
 
 pub use xml::model_description;
+pub use xml3::model_description_fmi3;
 
 #[cfg(test)]
 mod tests;

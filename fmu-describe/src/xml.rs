@@ -26,7 +26,7 @@ pub fn number(value: f64) -> String {
     format!("{value}")
 }
 
-fn flag(value: bool) -> String {
+pub(crate) fn flag(value: bool) -> String {
     value.to_string()
 }
 
@@ -86,7 +86,7 @@ pub fn base_unit_attributes(b: &BaseUnit) -> Attributes {
         .collect()
 }
 
-fn unit_element(xml: &mut Xml, unit: &Unit) -> io::Result<()> {
+pub(crate) fn unit_element(xml: &mut Xml, unit: &Unit) -> io::Result<()> {
     element(xml, "Unit", &vec![("name", unit.name.to_string())], |xml| {
         empty(xml, "BaseUnit", &base_unit_attributes(&unit.base))?;
         for d in unit.display_units {
@@ -101,7 +101,7 @@ fn unit_element(xml: &mut Xml, unit: &Unit) -> io::Result<()> {
     })
 }
 
-fn real_attributes(unit: &Unit) -> Attributes {
+pub(crate) fn real_attributes(unit: &Unit) -> Attributes {
     let mut attrs: Attributes = vec![("unit", unit.name.to_string())];
     if let Some(display) = unit.display_units.first() {
         attrs.push(("displayUnit", display.name.to_string()));
@@ -176,19 +176,8 @@ fn unknown(
 
 /// `<TypeDefinitions>`: the Enumeration types of the variables (the runtime's `solver`).
 fn type_definitions(xml: &mut Xml, decl: &ModelDeclaration) -> io::Result<()> {
-    let mut types = Vec::new();
-    for v in Variable::all(decl) {
-        if let Type::Enumeration(declared) = v.kind {
-            if !types
-                .iter()
-                .any(|t: &&fmu_core::declaration::EnumerationType| t.name == declared.name)
-            {
-                types.push(declared);
-            }
-        }
-    }
     element(xml, "TypeDefinitions", &vec![], |xml| {
-        for declared in types {
+        for declared in enumeration_types(decl) {
             let simple_type = vec![
                 ("name", declared.name.to_string()),
                 ("description", declared.description.to_string()),
@@ -209,6 +198,75 @@ fn type_definitions(xml: &mut Xml, decl: &ModelDeclaration) -> io::Result<()> {
         }
         Ok(())
     })
+}
+
+/// Every unit a variable uses, each once: the model's in their order of first use in the
+/// declaration (a state's unit, then its derivative's), then the runtime's.
+pub(crate) fn units(decl: &ModelDeclaration) -> Vec<Unit> {
+    let mut units: Vec<Unit> = decl.units();
+    let runtime = Variable::all(decl).filter(|v| v.is_runtime());
+    for unit in runtime.filter_map(|v| v.unit()) {
+        if !units.iter().any(|u| u.name == unit.name) {
+            units.push(unit);
+        }
+    }
+    units
+}
+
+/// `<UnitDefinitions>` (FMI 2.0 and 3.0 alike).
+pub(crate) fn unit_definitions(xml: &mut Xml, decl: &ModelDeclaration) -> io::Result<()> {
+    element(xml, "UnitDefinitions", &vec![], |xml| {
+        for unit in units(decl) {
+            unit_element(xml, &unit)?;
+        }
+        Ok(())
+    })
+}
+
+/// `<LogCategories>` and `<DefaultExperiment>` (FMI 2.0 and 3.0 alike).
+pub(crate) fn log_categories_and_experiment(
+    xml: &mut Xml,
+    decl: &ModelDeclaration,
+) -> io::Result<()> {
+    element(xml, "LogCategories", &vec![], |xml| {
+        for (name, description) in CATEGORIES {
+            empty(
+                xml,
+                "Category",
+                &vec![
+                    ("name", name.to_string()),
+                    ("description", description.to_string()),
+                ],
+            )?;
+        }
+        Ok(())
+    })?;
+    let e = decl.default_experiment;
+    empty(
+        xml,
+        "DefaultExperiment",
+        &vec![
+            ("startTime", number(e.start_time)),
+            ("stopTime", number(e.stop_time)),
+            ("tolerance", number(e.tolerance)),
+            ("stepSize", number(e.step_size)),
+        ],
+    )
+}
+
+/// The Enumeration types the variables use (the runtime's `solver`), each once.
+pub(crate) fn enumeration_types(
+    decl: &ModelDeclaration,
+) -> Vec<&'static fmu_core::declaration::EnumerationType> {
+    let mut types: Vec<&'static fmu_core::declaration::EnumerationType> = Vec::new();
+    for v in Variable::all(decl) {
+        if let Type::Enumeration(declared) = v.kind {
+            if !types.iter().any(|t| t.name == declared.name) {
+                types.push(declared);
+            }
+        }
+    }
+    types
 }
 
 /// Writes the document with `guid` in its `guid` attribute.
@@ -268,46 +326,9 @@ pub fn write(decl: &ModelDeclaration, deps: &Dependencies, guid: &str) -> io::Re
                 ("canRunAsynchronuously", flag(false)),
             ]),
         )?;
-        element(xml, "UnitDefinitions", &vec![], |xml| {
-            // Every unit a variable uses, each once: the model's in their order of first use
-            // in the declaration (a state's unit, then its derivative's), then the runtime's.
-            let mut units: Vec<Unit> = decl.units();
-            let runtime = Variable::all(decl).filter(|v| v.is_runtime());
-            for unit in runtime.filter_map(|v| v.unit()) {
-                if !units.iter().any(|u| u.name == unit.name) {
-                    units.push(unit);
-                }
-            }
-            for unit in units {
-                unit_element(xml, &unit)?;
-            }
-            Ok(())
-        })?;
+        unit_definitions(xml, decl)?;
         type_definitions(xml, decl)?;
-        element(xml, "LogCategories", &vec![], |xml| {
-            for (name, description) in CATEGORIES {
-                empty(
-                    xml,
-                    "Category",
-                    &vec![
-                        ("name", name.to_string()),
-                        ("description", description.to_string()),
-                    ],
-                )?;
-            }
-            Ok(())
-        })?;
-        let e = decl.default_experiment;
-        empty(
-            xml,
-            "DefaultExperiment",
-            &vec![
-                ("startTime", number(e.start_time)),
-                ("stopTime", number(e.stop_time)),
-                ("tolerance", number(e.tolerance)),
-                ("stepSize", number(e.step_size)),
-            ],
-        )?;
+        log_categories_and_experiment(xml, decl)?;
         element(xml, "ModelVariables", &vec![], |xml| {
             for v in Variable::all(decl) {
                 scalar_variable(xml, &v)?;

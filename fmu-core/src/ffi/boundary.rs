@@ -7,7 +7,7 @@ use std::ffi::{CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::c_types::*;
-use crate::call_sequence::{allowed, allowed_mask, Function, InstanceState};
+use crate::call_sequence::{ApiFunction, InstanceState};
 use crate::instance::{FmiError, FmiResult, Instance};
 use crate::logging::Category;
 use crate::marking::{Marked, Owners, Refusal};
@@ -81,17 +81,31 @@ pub unsafe fn log_call<M: Model>(c: fmi2Component, describe: &dyn Fn() -> String
 ///
 /// # Safety
 /// `c` is NULL or a pointer from an `fmi2Instantiate`.
-pub(crate) unsafe fn call<M: Model>(
+pub(crate) unsafe fn call<M: Model, F: ApiFunction>(
     c: fmi2Component,
-    function: Function,
+    function: F,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
     let Some(component) = component::<M>(c, function.c_name()) else {
         return status(Status::Error);
     };
     let instance = &mut component.value;
-    if !allowed(instance.interface, function, instance.state) {
-        let message = if allowed_mask(instance.interface, function) == 0 {
+    if instance.standard != F::STANDARD {
+        let message = format!(
+            "{}: this instance was created through the {} functions (fmi{}Instantiate...), not {}'s",
+            function.c_name(),
+            instance.standard.name(),
+            if F::STANDARD == crate::call_sequence::Standard::Fmi2 { 3 } else { 2 },
+            F::STANDARD.name()
+        );
+        instance
+            .logger
+            .log(Status::Error, Category::StatusError, &message);
+        return status(Status::Error);
+    }
+    let mask = function.allowed_mask(instance.interface);
+    if mask & instance.state.bit() == 0 {
+        let message = if mask == 0 {
             format!(
                 "{} is not part of {}, which this instance was instantiated for",
                 function.c_name(),
@@ -152,10 +166,10 @@ pub(crate) fn guarded<T>(body: impl FnOnce() -> T, on_panic: T) -> T {
 ///
 /// # Safety
 /// When non-NULL, `ptr` points to `n` valid elements, as FMI requires of the host.
-pub(crate) unsafe fn host_slice<'a, T>(
+pub(crate) unsafe fn host_slice<'a, T, F: ApiFunction>(
     ptr: *const T,
     n: usize,
-    function: Function,
+    function: F,
     what: &str,
 ) -> FmiResult<&'a [T]> {
     if n == 0 {
@@ -178,10 +192,10 @@ pub(crate) unsafe fn host_slice<'a, T>(
 
 /// # Safety
 /// As [`host_slice`], for writing.
-pub(crate) unsafe fn host_slice_mut<'a, T>(
+pub(crate) unsafe fn host_slice_mut<'a, T, F: ApiFunction>(
     ptr: *mut T,
     n: usize,
-    function: Function,
+    function: F,
     what: &str,
 ) -> FmiResult<&'a mut [T]> {
     host_slice(ptr as *const T, n, function, what)?;
@@ -195,9 +209,9 @@ pub(crate) unsafe fn host_slice_mut<'a, T>(
 ///
 /// # Safety
 /// When non-NULL, `ptr` points to a valid `T`.
-pub(crate) unsafe fn host_value<'a, T>(
+pub(crate) unsafe fn host_value<'a, T, F: ApiFunction>(
     ptr: *mut T,
-    function: Function,
+    function: F,
     what: &str,
 ) -> FmiResult<&'a mut T> {
     ptr.as_mut().ok_or_else(|| {

@@ -14,7 +14,7 @@ pub unsafe fn do_step<M: Model>(
     h: f64,
     _no_set_fmu_state_prior: fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, Function::DoStep, |inst| inst.do_step(point, h))
+    call::<M, _>(c, Function::DoStep, |inst| inst.do_step(point, h))
 }
 
 /// `fmi2CancelStep`: only meaningful while an asynchronous step runs, which never happens
@@ -23,7 +23,7 @@ pub unsafe fn do_step<M: Model>(
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, Function::CancelStep, |_| Ok(Status::Ok))
+    call::<M, _>(c, Function::CancelStep, |_| Ok(Status::Ok))
 }
 
 fn status_kind_name(kind: fmi2StatusKind) -> String {
@@ -52,7 +52,7 @@ pub unsafe fn get_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    call::<M>(c, Function::GetStatus, |_| {
+    call::<M, _>(c, Function::GetStatus, |_| {
         let _ = host_slice_mut(value, 1, Function::GetStatus, "value")?;
         no_status(
             Function::GetStatus,
@@ -69,7 +69,7 @@ pub unsafe fn get_real_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut f64,
 ) -> fmi2Status {
-    call::<M>(c, Function::GetRealStatus, |inst| {
+    call::<M, _>(c, Function::GetRealStatus, |inst| {
         let out = host_slice_mut(value, 1, Function::GetRealStatus, "value")?;
         if kind != FMI2_LAST_SUCCESSFUL_TIME {
             return no_status(
@@ -90,7 +90,7 @@ pub unsafe fn get_integer_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call::<M>(c, Function::GetIntegerStatus, |_| {
+    call::<M, _>(c, Function::GetIntegerStatus, |_| {
         let _ = host_slice_mut(value, 1, Function::GetIntegerStatus, "value")?;
         no_status(
             Function::GetIntegerStatus,
@@ -107,7 +107,7 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, Function::GetBooleanStatus, |_| {
+    call::<M, _>(c, Function::GetBooleanStatus, |_| {
         let out = host_slice_mut(value, 1, Function::GetBooleanStatus, "value")?;
         if kind != FMI2_TERMINATED {
             return no_status(
@@ -129,7 +129,7 @@ pub unsafe fn get_string_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, Function::GetStringStatus, |_| {
+    call::<M, _>(c, Function::GetStringStatus, |_| {
         let _ = host_slice_mut(value, 1, Function::GetStringStatus, "value")?;
         no_status(
             Function::GetStringStatus,

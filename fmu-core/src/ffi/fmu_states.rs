@@ -4,7 +4,7 @@
 
 use super::boundary::{call, host_slice, host_slice_mut, host_value};
 use crate::c_types::*;
-use crate::call_sequence::Function;
+use crate::call_sequence::{ApiFunction, Function};
 use crate::instance::{FmiError, FmiResult};
 use crate::marking::{Marked, Owners};
 use crate::model::Model;
@@ -24,7 +24,7 @@ fn new_fmu_state<M: Model>(bytes: Vec<u8>) -> fmi2FMUstate {
 /// least 8 readable bytes.
 unsafe fn fmu_state_of<'a, M: Model>(
     state: fmi2FMUstate,
-    function: Function,
+    function: impl ApiFunction,
 ) -> FmiResult<&'a mut FmuState> {
     let owner = Owners::<M>::FMU_STATE;
     Marked::from_raw(state, owner).map_err(|refusal| {
@@ -43,7 +43,7 @@ unsafe fn fmu_state_of<'a, M: Model>(
 /// `slot` is NULL or points to a readable and writable `fmi2FMUstate`.
 unsafe fn state_slot<'a>(
     slot: *mut fmi2FMUstate,
-    function: Function,
+    function: impl ApiFunction,
 ) -> FmiResult<&'a mut fmi2FMUstate> {
     let value = host_value(slot, function, "FMUstate")?;
     if Marked::<()>::is_marked(slot.cast()) {
@@ -61,8 +61,20 @@ unsafe fn state_slot<'a>(
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    const F: Function = Function::GetFMUstate;
-    call::<M>(c, F, |inst| {
+    get_fmu_state_as::<M, _>(Function::GetFMUstate, c, state)
+}
+
+/// [`get_fmu_state`] for the function `F` of either standard.
+///
+/// # Safety
+/// FMI 2.0 and 3.0 pointer rules (the same for this function).
+#[allow(non_snake_case)]
+pub(crate) unsafe fn get_fmu_state_as<M: Model, A: ApiFunction>(
+    F: A,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    call::<M, _>(c, F, |inst| {
         let slot = state_slot(state, F)?;
         if slot.is_null() {
             let mut bytes = Vec::new();
@@ -78,8 +90,20 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    const F: Function = Function::SetFMUstate;
-    call::<M>(c, F, |inst| {
+    set_fmu_state_as::<M, _>(Function::SetFMUstate, c, state)
+}
+
+/// [`set_fmu_state`] for the function `F` of either standard.
+///
+/// # Safety
+/// FMI 2.0 and 3.0 pointer rules (the same for this function).
+#[allow(non_snake_case)]
+pub(crate) unsafe fn set_fmu_state_as<M: Model, A: ApiFunction>(
+    F: A,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+) -> fmi2Status {
+    call::<M, _>(c, F, |inst| {
         let saved = fmu_state_of::<M>(state, F)?;
         inst.restore_fmu_state(F.c_name(), &saved.value)
     })
@@ -91,8 +115,20 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    const F: Function = Function::FreeFMUstate;
-    call::<M>(c, F, |_| {
+    free_fmu_state_as::<M, _>(Function::FreeFMUstate, c, state)
+}
+
+/// [`free_fmu_state`] for the function `F` of either standard.
+///
+/// # Safety
+/// FMI 2.0 and 3.0 pointer rules (the same for this function).
+#[allow(non_snake_case)]
+pub(crate) unsafe fn free_fmu_state_as<M: Model, A: ApiFunction>(
+    F: A,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    call::<M, _>(c, F, |_| {
         let slot = state_slot(state, F)?;
         if slot.is_null() {
             return Ok(Status::Ok);
@@ -110,8 +146,21 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    const F: Function = Function::SerializedFMUstateSize;
-    call::<M>(c, F, |_| {
+    serialized_fmu_state_size_as::<M, _>(Function::SerializedFMUstateSize, c, state, size)
+}
+
+/// [`serialized_fmu_state_size`] for the function `F` of either standard.
+///
+/// # Safety
+/// FMI 2.0 and 3.0 pointer rules (the same for this function).
+#[allow(non_snake_case)]
+pub(crate) unsafe fn serialized_fmu_state_size_as<M: Model, A: ApiFunction>(
+    F: A,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    call::<M, _>(c, F, |_| {
         let saved = fmu_state_of::<M>(state, F)?;
         *host_value(size, F, "size")? = saved.value.len();
         Ok(Status::Ok)
@@ -126,8 +175,22 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     buffer: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    const F: Function = Function::SerializeFMUstate;
-    call::<M>(c, F, |_| {
+    serialize_fmu_state_as::<M, _>(Function::SerializeFMUstate, c, state, buffer, size)
+}
+
+/// [`serialize_fmu_state`] for the function `F` of either standard.
+///
+/// # Safety
+/// FMI 2.0 and 3.0 pointer rules (the same for this function).
+#[allow(non_snake_case)]
+pub(crate) unsafe fn serialize_fmu_state_as<M: Model, A: ApiFunction>(
+    F: A,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    buffer: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    call::<M, _>(c, F, |_| {
         let saved = fmu_state_of::<M>(state, F)?;
         if size != saved.value.len() {
             return Err(FmiError::error(format!(
@@ -153,8 +216,22 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: Function = Function::DeSerializeFMUstate;
-    call::<M>(c, F, |inst| {
+    deserialize_fmu_state_as::<M, _>(Function::DeSerializeFMUstate, c, buffer, size, state)
+}
+
+/// [`deserialize_fmu_state`] for the function `F` of either standard.
+///
+/// # Safety
+/// FMI 2.0 and 3.0 pointer rules (the same for this function).
+#[allow(non_snake_case)]
+pub(crate) unsafe fn deserialize_fmu_state_as<M: Model, A: ApiFunction>(
+    F: A,
+    c: fmi2Component,
+    buffer: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    call::<M, _>(c, F, |inst| {
         let bytes = host_slice(buffer.cast::<u8>(), size, F, "serializedState")?;
         let slot = state_slot(state, F)?;
         let reused = match slot.is_null() {

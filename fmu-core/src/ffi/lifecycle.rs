@@ -5,7 +5,7 @@ use std::ffi::CString;
 
 use super::boundary::{c_string, call, component, guarded, host_slice, Component};
 use crate::c_types::*;
-use crate::call_sequence::{allowed, Function, Interface};
+use crate::call_sequence::{allowed, ApiFunction, Function, Interface};
 use crate::instance::{FmiError, Instance};
 use crate::logging::{Category, Logger};
 use crate::marking::{Marked, Owners};
@@ -113,7 +113,7 @@ pub unsafe fn instantiate<M: Model>(
         // The instance name's buffer stays where it is when the logger moves into the box.
         let host_logger = instance.logger.raw_parts();
         let component: Box<Component<M>> =
-            Marked::new(Owners::<M>::COMPONENT, Some(host_logger), instance);
+            Marked::new(Owners::<M>::COMPONENT, host_logger, instance);
         component.value.log_event(|| {
             format!(
                 "instantiated {} for {}",
@@ -154,13 +154,32 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, Function::SetDebugLogging, |inst| {
-        let names = host_slice(categories, n, Function::SetDebugLogging, "categories")?;
-        let on = logging_on != FMI2_FALSE;
+    set_debug_logging_as::<M, _>(
+        Function::SetDebugLogging,
+        c,
+        logging_on != FMI2_FALSE,
+        n,
+        categories,
+    )
+}
+
+/// `fmi2SetDebugLogging` or `fmi3SetDebugLogging` (`F`): the same arguments and rules.
+///
+/// # Safety
+/// FMI 2.0 and 3.0 pointer rules (the same for this function).
+pub(crate) unsafe fn set_debug_logging_as<M: Model, A: ApiFunction>(
+    f: A,
+    c: fmi2Component,
+    on: bool,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    call::<M, _>(c, f, |inst| {
+        let names = host_slice(categories, n, f, "categories")?;
         let mut parsed = Vec::with_capacity(names.len());
         for (i, &name) in names.iter().enumerate() {
             let name = c_string(name).ok_or_else(|| {
-                FmiError::error(format!("fmi2SetDebugLogging: categories[{i}] is NULL"))
+                FmiError::error(format!("{}: categories[{i}] is NULL", f.c_name()))
             })?;
             parsed.push(name.to_string_lossy().into_owned());
         }
@@ -176,7 +195,8 @@ pub unsafe fn set_debug_logging<M: Model>(
             return Ok(Status::Ok);
         }
         let message = format!(
-            "fmi2SetDebugLogging: unknown log categories {unknown:?} ignored; the declared ones are in <LogCategories>"
+            "{}: unknown log categories {unknown:?} ignored; the declared ones are in <LogCategories>",
+            f.c_name()
         );
         inst.logger
             .log(Status::Warning, Category::StatusWarning, &message);
@@ -194,7 +214,7 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: fmi2Boolean,
     stop_time: f64,
 ) -> fmi2Status {
-    call::<M>(c, Function::SetupExperiment, |inst| {
+    call::<M, _>(c, Function::SetupExperiment, |inst| {
         let tolerance = (tolerance_defined != FMI2_FALSE).then_some(tolerance);
         let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
         inst.setup_experiment(tolerance, start_time, stop)
@@ -204,7 +224,7 @@ pub unsafe fn setup_experiment<M: Model>(
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, Function::EnterInitializationMode, |inst| {
+    call::<M, _>(c, Function::EnterInitializationMode, |inst| {
         inst.enter_initialization_mode()
     })
 }
@@ -212,7 +232,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, Function::ExitInitializationMode, |inst| {
+    call::<M, _>(c, Function::ExitInitializationMode, |inst| {
         inst.exit_initialization_mode()
     })
 }
@@ -220,11 +240,11 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, Function::Terminate, |inst| inst.terminate())
+    call::<M, _>(c, Function::Terminate, |inst| inst.terminate())
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, Function::Reset, |inst| inst.reset())
+    call::<M, _>(c, Function::Reset, |inst| inst.reset())
 }

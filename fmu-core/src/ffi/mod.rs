@@ -18,14 +18,14 @@
 //! as its count says.
 #![allow(clippy::missing_safety_doc)]
 
-mod boundary;
+pub(crate) mod boundary;
 mod co_simulation;
 mod export;
-mod fmu_states;
-mod lifecycle;
+pub(crate) mod fmu_states;
+pub(crate) mod lifecycle;
 mod model_exchange;
 mod partials;
-mod values;
+pub(crate) mod values;
 
 pub use boundary::{log_call, Component, MAX_VALUE_REFERENCES};
 pub use co_simulation::*;

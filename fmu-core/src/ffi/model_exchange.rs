@@ -9,7 +9,7 @@ use crate::model::Model;
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, Function::EnterEventMode, |inst| inst.enter_event_mode())
+    call::<M, _>(c, Function::EnterEventMode, |inst| inst.enter_event_mode())
 }
 
 /// # Safety
@@ -19,7 +19,7 @@ pub unsafe fn new_discrete_states<M: Model>(
     info: *mut fmi2EventInfo,
 ) -> fmi2Status {
     const F: Function = Function::NewDiscreteStates;
-    call::<M>(c, F, |inst| {
+    call::<M, _>(c, F, |inst| {
         inst.new_discrete_states(host_value(info, F, "fmi2EventInfo")?)
     })
 }
@@ -27,7 +27,7 @@ pub unsafe fn new_discrete_states<M: Model>(
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, Function::EnterContinuousTimeMode, |inst| {
+    call::<M, _>(c, Function::EnterContinuousTimeMode, |inst| {
         inst.enter_continuous_time_mode()
     })
 }
@@ -41,7 +41,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
     terminate_simulation: *mut fmi2Boolean,
 ) -> fmi2Status {
     const F: Function = Function::CompletedIntegratorStep;
-    call::<M>(c, F, |inst| {
+    call::<M, _>(c, F, |inst| {
         let enter = host_value(enter_event_mode, F, "enterEventMode")?;
         let terminate = host_value(terminate_simulation, F, "terminateSimulation")?;
         let (event, end) = inst.completed_integrator_step()?;
@@ -54,7 +54,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn set_time<M: Model>(c: fmi2Component, time: f64) -> fmi2Status {
-    call::<M>(c, Function::SetTime, |inst| inst.set_time(time))
+    call::<M, _>(c, Function::SetTime, |inst| inst.set_time(time))
 }
 
 /// # Safety
@@ -65,7 +65,7 @@ pub unsafe fn set_continuous_states<M: Model>(
     n: usize,
 ) -> fmi2Status {
     const F: Function = Function::SetContinuousStates;
-    call::<M>(c, F, |inst| {
+    call::<M, _>(c, F, |inst| {
         inst.set_continuous_states(host_slice(x, n, F, "x")?)
     })
 }
@@ -82,7 +82,7 @@ unsafe fn fill_reals<M: Model>(
     what: &str,
     body: fn(&mut Instance<M>, &mut [f64]) -> FmiResult,
 ) -> fmi2Status {
-    call::<M>(c, function, |inst| {
+    call::<M, _>(c, function, |inst| {
         body(inst, host_slice_mut(values, n, function, what)?)
     })
 }
@@ -109,7 +109,7 @@ pub unsafe fn get_event_indicators<M: Model>(
     _event_indicators: *mut f64,
     n: usize,
 ) -> fmi2Status {
-    call::<M>(c, Function::GetEventIndicators, |inst| {
+    call::<M, _>(c, Function::GetEventIndicators, |inst| {
         inst.get_event_indicators(n)
     })
 }

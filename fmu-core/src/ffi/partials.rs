@@ -18,7 +18,7 @@ pub unsafe fn get_directional_derivative<M: Model>(
     dv_unknown: *mut f64,
 ) -> fmi2Status {
     const F: Function = Function::GetDirectionalDerivative;
-    call::<M>(c, F, |inst| {
+    call::<M, _>(c, F, |inst| {
         let unknowns = host_slice(unknown_refs, n_unknown, F, "vUnknown_ref")?;
         let knowns = host_slice(known_refs, n_known, F, "vKnown_ref")?;
         let seeds = host_slice(dv_known, n_known, F, "dvKnown")?;
@@ -37,7 +37,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     value: *const f64,
 ) -> fmi2Status {
     const F: Function = Function::SetRealInputDerivatives;
-    call::<M>(c, F, |inst| {
+    call::<M, _>(c, F, |inst| {
         let vrs = host_slice(vr, n, F, "vr")?;
         let orders = host_slice(order, n, F, "order")?;
         let values = host_slice(value, n, F, "value")?;
@@ -55,7 +55,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     value: *mut f64,
 ) -> fmi2Status {
     const F: Function = Function::GetRealOutputDerivatives;
-    call::<M>(c, F, |inst| {
+    call::<M, _>(c, F, |inst| {
         let vrs = host_slice(vr, n, F, "vr")?;
         let orders = host_slice(order, n, F, "order")?;
         let out = host_slice_mut(value, n, F, "value")?;

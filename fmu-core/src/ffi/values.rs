@@ -3,7 +3,7 @@
 
 use super::boundary::{call, host_slice, host_slice_mut};
 use crate::c_types::*;
-use crate::call_sequence::Function;
+use crate::call_sequence::{ApiFunction, Function};
 use crate::instance::{FmiError, FmiResult, Instance};
 use crate::model::Model;
 
@@ -17,7 +17,7 @@ unsafe fn get_values<M: Model, T>(
     values: *mut T,
     get: fn(&mut Instance<M>, &[u32], &mut [T]) -> FmiResult,
 ) -> fmi2Status {
-    call::<M>(c, function, |inst| {
+    call::<M, _>(c, function, |inst| {
         let vrs = host_slice(vr, n, function, "vr")?;
         let out = host_slice_mut(values, n, function, "value")?;
         get(inst, vrs, out)
@@ -34,7 +34,7 @@ unsafe fn set_values<M: Model, T>(
     values: *const T,
     set: fn(&mut Instance<M>, &[u32], &[T]) -> FmiResult,
 ) -> fmi2Status {
-    call::<M>(c, function, |inst| {
+    call::<M, _>(c, function, |inst| {
         let vrs = host_slice(vr, n, function, "vr")?;
         let values = host_slice(values, n, function, "value")?;
         set(inst, vrs, values)
@@ -103,14 +103,14 @@ pub unsafe fn set_integer<M: Model>(
 ///
 /// # Safety
 /// FMI 2.0 pointer rules.
-unsafe fn no_variables_of_type<M: Model>(
+pub(crate) unsafe fn no_variables_of_type<M: Model>(
     c: fmi2Component,
-    function: Function,
+    function: impl ApiFunction,
     type_name: &'static str,
     vr: *const fmi2ValueReference,
     n: usize,
 ) -> fmi2Status {
-    call::<M>(c, function, |_| {
+    call::<M, _>(c, function, |_| {
         let vrs = host_slice(vr, n, function, "vr")?;
         match vrs.first() {
             None => Ok(Status::Ok),

@@ -143,6 +143,7 @@ const _: () = assert!(DECLARATION.parameters.len() == PARAMETERS);
 const _: () = assert!(DECLARATION.states.len() == 2 * COORDINATES);
 
 fmu_core::export_fmi2!(DoubleInvertedPendulum);
+fmu_core::export_fmi3!(DoubleInvertedPendulum);
 
 #[cfg(test)]
 mod tests {

@@ -127,6 +127,7 @@ const _: () = assert!(DECLARATION.parameters.len() == PARAMETERS);
 const _: () = assert!(DECLARATION.states.len() == 2 * COORDINATES);
 
 fmu_core::export_fmi2!(Manipulator);
+fmu_core::export_fmi3!(Manipulator);
 
 #[cfg(test)]
 mod tests {

@@ -83,6 +83,7 @@ impl Model for ManipulatorPd {
 }
 
 fmu_core::export_fmi2!(ManipulatorPd);
+fmu_core::export_fmi3!(ManipulatorPd);
 
 #[cfg(test)]
 mod tests {

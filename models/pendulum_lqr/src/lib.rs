@@ -91,6 +91,7 @@ impl Model for PendulumLqr {
 }
 
 fmu_core::export_fmi2!(PendulumLqr);
+fmu_core::export_fmi3!(PendulumLqr);
 
 #[cfg(test)]
 mod tests {

@@ -323,6 +323,7 @@ impl Model for Quadrotor {
 }
 
 fmu_core::export_fmi2!(Quadrotor);
+fmu_core::export_fmi3!(Quadrotor);
 
 #[cfg(test)]
 mod tests {

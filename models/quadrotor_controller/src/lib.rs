@@ -221,6 +221,7 @@ impl Model for QuadrotorController {
 }
 
 fmu_core::export_fmi2!(QuadrotorController);
+fmu_core::export_fmi3!(QuadrotorController);
 
 #[cfg(test)]
 mod tests {

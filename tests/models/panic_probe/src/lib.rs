@@ -82,6 +82,7 @@ impl Model for PanicProbe {
 }
 
 fmu_core::export_fmi2!(PanicProbe);
+fmu_core::export_fmi3!(PanicProbe);
 
 #[cfg(test)]
 mod tests {

@@ -1,0 +1,262 @@
+//! The call sequences of FMI 3.0 as tables, beside FMI 2.0's ([`crate::call_sequence`]) and
+//! by the same mechanism: the functions come from the table of [`crate::fmi3_api`], and a mask
+//! of states per function and interface says where it may be called (FMI 3.0 §3.2 for Model
+//! Exchange, §4.2 for Co-Simulation). The states are the instance's own
+//! ([`InstanceState`]), named as FMI 3.0 names them where the standards differ: Co-Simulation's
+//! Step Mode is `StepComplete` (a step never runs asynchronously), and a failed step leaves
+//! the instance in `StepFailed`, where FMI 3.0 allows what it allows after an `fmi3Discard`.
+//!
+//! This FMU has no clocks, no structural parameters, no event mode in Co-Simulation
+//! (`hasEventMode="false"`) and no Scheduled Execution: Configuration Mode, Clock Activation
+//! Mode, Intermediate Update Mode and Reconfiguration Mode are never entered, so the
+//! functions that only exist there are allowed in no state; the clock getters and setters are
+//! allowed where values are, and refuse every value reference (there are no clocks).
+
+use crate::call_sequence::{ApiFunction, InstanceState, Interface, Standard};
+
+macro_rules! functions {
+    (
+        without_instance { $($no_instance:tt)* }
+        $( $group:ident { $( $function:ident $c_name:ident $body:ident ( $($arguments:tt)* )
+            -> $returns:ty ; )* } )*
+    ) => {
+        /// Every function of the FMI 3.0 API that takes an instance.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Function {
+            $($($function,)*)*
+        }
+
+        impl Function {
+            /// Every function, in declaration order.
+            pub const ALL: &'static [Function] = &[$($(Function::$function,)*)*];
+
+            pub fn c_name(self) -> &'static str {
+                match self {
+                    $($(Function::$function => stringify!($c_name),)*)*
+                }
+            }
+        }
+    };
+}
+
+crate::fmi3_api!(functions);
+
+const fn mask(states: &[InstanceState]) -> u16 {
+    let mut m = 0;
+    let mut i = 0;
+    while i < states.len() {
+        m |= states[i].bit();
+        i += 1;
+    }
+    m
+}
+
+use InstanceState::*;
+
+/// Everything but `fatal`: Model Exchange has no busy state, Co-Simulation's step is synchronous.
+const ME_ALIVE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+]);
+const ME_READABLE: u16 = mask(&[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+]);
+const CS_ALIVE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+]);
+const CS_READABLE: u16 = mask(&[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+]);
+const CS_WRITABLE: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
+
+/// The states in which `function` may be called on a Model Exchange instance (FMI 3.0 §3.2).
+pub const fn model_exchange_mask(function: Function) -> u16 {
+    use Function::*;
+    let evaluated = mask(&[EventMode, ContinuousTimeMode, Terminated, Error]);
+    match function {
+        SetDebugLogging
+        | Reset
+        | GetFMUState
+        | SetFMUState
+        | FreeFMUState
+        | SerializedFMUStateSize
+        | SerializeFMUState
+        | DeserializeFMUState
+        | GetNumberOfContinuousStates
+        | GetNumberOfEventIndicators => ME_ALIVE,
+        FreeInstance => ME_ALIVE | Fatal.bit(),
+        EnterInitializationMode => Instantiated.bit(),
+        ExitInitializationMode => InitializationMode.bit(),
+        EnterEventMode => mask(&[EventMode, ContinuousTimeMode]),
+        Terminate => mask(&[EventMode, ContinuousTimeMode]),
+        GetFloat32 | GetFloat64 | GetInt8 | GetUInt8 | GetInt16 | GetUInt16 | GetInt32
+        | GetUInt32 | GetInt64 | GetUInt64 | GetBoolean | GetString | GetBinary | GetClock
+        | GetIntervalDecimal | GetIntervalFraction | GetShiftDecimal | GetShiftFraction => {
+            ME_READABLE
+        }
+        // In continuous-time mode only continuous inputs; Instance::set_real checks which.
+        SetFloat64 => mask(&[
+            Instantiated,
+            InitializationMode,
+            EventMode,
+            ContinuousTimeMode,
+        ]),
+        SetFloat32 | SetInt8 | SetUInt8 | SetInt16 | SetUInt16 | SetInt32 | SetUInt32
+        | SetInt64 | SetUInt64 | SetBoolean | SetString | SetBinary | SetClock
+        | SetIntervalDecimal | SetIntervalFraction | SetShiftDecimal | SetShiftFraction => {
+            mask(&[Instantiated, InitializationMode, EventMode])
+        }
+        GetNumberOfVariableDependencies | GetVariableDependencies => ME_ALIVE,
+        GetDirectionalDerivative | GetAdjointDerivative => ME_READABLE,
+        UpdateDiscreteStates | EnterContinuousTimeMode => EventMode.bit(),
+        CompletedIntegratorStep | SetContinuousStates => ContinuousTimeMode.bit(),
+        SetTime => mask(&[EventMode, ContinuousTimeMode]),
+        GetEventIndicators | GetContinuousStates => ME_READABLE,
+        GetContinuousStateDerivatives => evaluated,
+        GetNominalsOfContinuousStates => Instantiated.bit() | evaluated,
+        // No structural parameters, no evaluateDiscreteStates, no clocks to activate.
+        EnterConfigurationMode | ExitConfigurationMode | EvaluateDiscreteStates => 0,
+        EnterStepMode | GetOutputDerivatives | DoStep | ActivateModelPartition => 0,
+    }
+}
+
+/// The states in which `function` may be called on a Co-Simulation instance (FMI 3.0 §4.2).
+pub const fn co_simulation_mask(function: Function) -> u16 {
+    use Function::*;
+    match function {
+        SetDebugLogging
+        | Reset
+        | GetFMUState
+        | SetFMUState
+        | FreeFMUState
+        | SerializedFMUStateSize
+        | SerializeFMUState
+        | DeserializeFMUState => CS_ALIVE,
+        FreeInstance => CS_ALIVE | Fatal.bit(),
+        EnterInitializationMode => Instantiated.bit(),
+        ExitInitializationMode => InitializationMode.bit(),
+        Terminate => mask(&[StepComplete, StepFailed]),
+        GetFloat32 | GetFloat64 | GetInt8 | GetUInt8 | GetInt16 | GetUInt16 | GetInt32
+        | GetUInt32 | GetInt64 | GetUInt64 | GetBoolean | GetString | GetBinary | GetClock
+        | GetIntervalDecimal | GetIntervalFraction | GetShiftDecimal | GetShiftFraction => {
+            CS_READABLE
+        }
+        SetFloat32 | SetFloat64 | SetInt8 | SetUInt8 | SetInt16 | SetUInt16 | SetInt32
+        | SetUInt32 | SetInt64 | SetUInt64 | SetBoolean | SetString | SetBinary | SetClock
+        | SetIntervalDecimal | SetIntervalFraction | SetShiftDecimal | SetShiftFraction => {
+            CS_WRITABLE
+        }
+        GetNumberOfVariableDependencies | GetVariableDependencies => CS_ALIVE,
+        GetDirectionalDerivative | GetAdjointDerivative => CS_READABLE,
+        GetOutputDerivatives => mask(&[StepComplete, StepFailed, Terminated, Error]),
+        DoStep => StepComplete.bit(),
+        // Event mode is not used in Co-Simulation (hasEventMode="false", eventModeUsed is
+        // refused), so the functions of event mode and of leaving it are never allowed.
+        EnterEventMode | UpdateDiscreteStates | EnterStepMode => 0,
+        EnterConfigurationMode | ExitConfigurationMode | EvaluateDiscreteStates => 0,
+        EnterContinuousTimeMode
+        | CompletedIntegratorStep
+        | SetTime
+        | SetContinuousStates
+        | GetContinuousStateDerivatives
+        | GetEventIndicators
+        | GetContinuousStates
+        | GetNominalsOfContinuousStates
+        | GetNumberOfEventIndicators
+        | GetNumberOfContinuousStates
+        | ActivateModelPartition => 0,
+    }
+}
+
+impl ApiFunction for Function {
+    const STANDARD: Standard = Standard::Fmi3;
+    fn c_name(self) -> &'static str {
+        Function::c_name(self)
+    }
+    fn allowed_mask(self, interface: Interface) -> u16 {
+        match interface {
+            Interface::ModelExchange => model_exchange_mask(self),
+            Interface::CoSimulation => co_simulation_mask(self),
+        }
+    }
+}
+
+/// The FMI 3.0 name of a state.
+pub fn state_name(state: InstanceState) -> &'static str {
+    match state {
+        StepComplete => "Step Mode",
+        InitializationMode => "Initialization Mode",
+        EventMode => "Event Mode",
+        ContinuousTimeMode => "Continuous-Time Mode",
+        Instantiated => "Instantiated",
+        Terminated => "Terminated",
+        other => other.name(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn allowed(interface: Interface, f: Function, s: InstanceState) -> bool {
+        f.allowed_mask(interface) & s.bit() != 0
+    }
+
+    #[test]
+    fn the_list_has_every_function_but_the_four_without_an_instance() {
+        assert_eq!(Function::ALL.len(), 75 - 4);
+    }
+
+    #[test]
+    fn each_interface_refuses_the_functions_of_the_other() {
+        use Function::*;
+        for s in InstanceState::ALL {
+            assert!(!allowed(Interface::CoSimulation, GetContinuousStates, s));
+            assert!(!allowed(Interface::ModelExchange, DoStep, s));
+            assert!(!allowed(
+                Interface::ModelExchange,
+                ActivateModelPartition,
+                s
+            ));
+            assert!(!allowed(Interface::CoSimulation, EnterEventMode, s));
+        }
+        assert!(allowed(Interface::CoSimulation, DoStep, StepComplete));
+        assert!(allowed(
+            Interface::ModelExchange,
+            UpdateDiscreteStates,
+            EventMode
+        ));
+        assert!(!allowed(
+            Interface::ModelExchange,
+            UpdateDiscreteStates,
+            ContinuousTimeMode
+        ));
+    }
+
+    #[test]
+    fn fatal_allows_freeing_only() {
+        for &f in Function::ALL {
+            for interface in Interface::ALL {
+                let ok = allowed(interface, f, Fatal);
+                assert_eq!(ok, f == Function::FreeInstance, "{f:?} in fatal");
+            }
+        }
+    }
+}

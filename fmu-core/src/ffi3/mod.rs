@@ -1,0 +1,97 @@
+//! The C boundary of FMI 3.0: a second set of functions over the same instances, by the
+//! mechanism of [`crate::ffi`]. [`export_fmi3!`](crate::export_fmi3) writes the `extern "C"`
+//! functions of the table [`crate::fmi3_api`]; each forwards to the generic function of the
+//! same name here, which goes through the same boundary ([`crate::ffi`]'s `call`: pointer
+//! marking, the call-sequence table of [`crate::call_sequence_fmi3`], panic catching, one log
+//! line per error) into the same [`crate::instance::Instance`] as FMI 2.0.
+//!
+//! - `lifecycle`: instantiation (Model Exchange and Co-Simulation; Scheduled Execution is
+//!   refused), freeing, logging, initialization, termination, reset;
+//! - `values`: `fmi3Get*` / `fmi3Set*` for every type of the standard: Float64 (the model's
+//!   variables and `time`), Int64 (the Enumeration `solver`); every other type refuses each
+//!   value reference with a log line;
+//! - `interfaces`: Model Exchange, Co-Simulation, and the functions of modes this FMU never
+//!   enters;
+//! - `partials`: directional and adjoint derivatives, output derivatives, FMU states.
+//!
+//! Safety: every `unsafe fn` here has FMI 3.0's pointer rules as its contract: an instance is
+//! NULL or what an `fmi3Instantiate...` returned, and a non-NULL array holds as many elements
+//! as its count says.
+#![allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
+
+mod export;
+mod interfaces;
+mod lifecycle;
+mod partials;
+mod values;
+
+pub use interfaces::*;
+pub use lifecycle::*;
+pub use partials::*;
+pub use values::*;
+
+use crate::call_sequence_fmi3::Function;
+use crate::instance::{FmiError, FmiResult, Instance};
+use crate::model::Model;
+
+/// FMI 2.0 function names in the messages of the instance's methods (shared by both
+/// standards), and what an FMI 3.0 host called.
+const RENAMED: [(&str, &str); 16] = [
+    ("fmi2GetRealOutputDerivatives", "fmi3GetOutputDerivatives"),
+    (
+        "fmi2GetDirectionalDerivative",
+        "fmi3GetDirectionalDerivative",
+    ),
+    (
+        "fmi2GetNominalsOfContinuousStates",
+        "fmi3GetNominalsOfContinuousStates",
+    ),
+    ("fmi2GetContinuousStates", "fmi3GetContinuousStates"),
+    ("fmi2SetContinuousStates", "fmi3SetContinuousStates"),
+    ("fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"),
+    ("fmi2GetEventIndicators", "fmi3GetEventIndicators"),
+    ("fmi2SetupExperiment", "fmi3EnterInitializationMode"),
+    ("fmi2ExitInitializationMode", "fmi3ExitInitializationMode"),
+    ("fmi2LastSuccessfulTime", "lastSuccessfulTime"),
+    ("fmi2GetReal", "fmi3GetFloat64"),
+    ("fmi2SetReal", "fmi3SetFloat64"),
+    ("fmi2GetInteger", "fmi3GetInt64"),
+    ("fmi2SetInteger", "fmi3SetInt64"),
+    ("fmi2SetTime", "fmi3SetTime"),
+    ("fmi2DoStep", "fmi3DoStep"),
+];
+
+/// An error of the shared instance methods, with the FMI 3.0 function names.
+fn fmi3_error(mut error: FmiError) -> FmiError {
+    for (fmi2, fmi3) in RENAMED {
+        if error.message.contains(fmi2) {
+            error.message = error.message.replace(fmi2, fmi3);
+        }
+    }
+    error.message = error.message.replace("Integer variable", "Int64 variable");
+    error
+}
+
+/// [`crate::ffi`]'s `call` for an FMI 3.0 function, its errors in FMI 3.0's names.
+///
+/// # Safety
+/// `c` is NULL or a pointer from an `fmi3Instantiate...`.
+unsafe fn call<M: Model>(
+    c: crate::c_types::fmi3Instance,
+    function: Function,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> crate::c_types::fmi3Status {
+    crate::ffi::boundary::call::<M, _>(c, function, |inst| body(inst).map_err(fmi3_error))
+}
+
+/// `n` values for `n` value references: every variable of these models is a scalar.
+fn check_scalar_count(function: Function, n_refs: usize, n_values: usize) -> FmiResult<()> {
+    if n_refs == n_values {
+        return Ok(());
+    }
+    Err(FmiError::error(format!(
+        "{}: nValues = {n_values} but nValueReferences = {n_refs}; every variable of this FMU is a \
+         scalar",
+        function.c_name()
+    )))
+}
