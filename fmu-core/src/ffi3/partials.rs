@@ -11,24 +11,20 @@ use crate::ffi::fmu_states::*;
 use crate::instance::FmiError;
 use crate::model::Model;
 
-/// The lengths of a seed and a sensitivity: one element per scalar variable.
-fn check_lengths(
+/// `nSeed` or `nSensitivity` (`name`, `n`) against the count of the variables it belongs to
+/// (`of`, `expected`): every variable of these models is a scalar.
+fn check_length(
     function: Function,
-    seed: (usize, usize),
-    sensitivity: (usize, usize),
+    (name, n): (&str, usize),
+    (of, expected): (&str, usize),
 ) -> Result<(), FmiError> {
-    for (name, (n, expected), of) in [
-        ("nSeed", seed, "nKnowns"),
-        ("nSensitivity", sensitivity, "nUnknowns"),
-    ] {
-        if n != expected {
-            return Err(FmiError::error(format!(
-                "{}: {name} = {n}, but it must be {of}-sized ({expected}): every variable is a scalar",
-                function.c_name()
-            )));
-        }
+    if n == expected {
+        return Ok(());
     }
-    Ok(())
+    Err(FmiError::error(format!(
+        "{}: {name} = {n}, but {of} = {expected} and every variable is a scalar",
+        function.c_name()
+    )))
 }
 
 /// # Safety
@@ -46,7 +42,8 @@ pub unsafe fn get_directional_derivative<M: Model>(
 ) -> fmi3Status {
     const F: Function = Function::GetDirectionalDerivative;
     call::<M>(instance, F, |inst| {
-        check_lengths(F, (n_seed, n_knowns), (n_sensitivity, n_unknowns))?;
+        check_length(F, ("nSeed", n_seed), ("nKnowns", n_knowns))?;
+        check_length(F, ("nSensitivity", n_sensitivity), ("nUnknowns", n_unknowns))?;
         let unknowns = host_slice(unknowns, n_unknowns, F, "unknowns")?;
         let knowns = host_slice(knowns, n_knowns, F, "knowns")?;
         let seed = host_slice(seed, n_seed, F, "seed")?;
@@ -75,8 +72,8 @@ pub unsafe fn get_adjoint_derivative<M: Model>(
     const F: Function = Function::GetAdjointDerivative;
     call::<M>(instance, F, |inst| {
         // The adjoint's seed has one element per unknown, its sensitivity one per known.
-        check_lengths(F, (n_sensitivity, n_knowns), (n_seed, n_unknowns))
-            .map_err(|e| FmiError::error(e.message.replace("nSeed", "nSensitivity'")))?;
+        check_length(F, ("nSeed", n_seed), ("nUnknowns", n_unknowns))?;
+        check_length(F, ("nSensitivity", n_sensitivity), ("nKnowns", n_knowns))?;
         let unknowns = host_slice(unknowns, n_unknowns, F, "unknowns")?;
         let knowns = host_slice(knowns, n_knowns, F, "knowns")?;
         let seed = host_slice(seed, n_seed, F, "seed")?;

@@ -1,0 +1,348 @@
+"""The FMI 3.0 FMUs (`target/fmu/fmi3/<Model>.fmu`) through fmpy 0.3.32, against the FMI 2.0
+FMUs of the same build and against finite differences:
+
+- fmpy's `validate` finds 0 problems; the packaged modelDescription.xml is the checked-in
+  `modelDescription/fmi3/<Model>.xml` byte for byte, its instantiationToken the FMI 2.0 GUID.
+- `simulate_fmu` as Co-Simulation gives bitwise the FMI 2.0 trajectories (same solver inside
+  the FMU); as Model Exchange through fmpy's CVode, the same trajectories as the FMI 2.0 FMU
+  through the same integrator.
+- Directional derivatives (`FMU3Model`) agree with central differences of the FMU's own
+  values (1e-6), and the adjoint derivative is the transposed product `J^T w`.
+- An FMU state round trip (get, serialize, deserialize, set) continues bitwise; FMI 2.0 state
+  bytes of the same model are refused.
+- Types the models have no variables of, Scheduled Execution and Co-Simulation event mode are
+  refused, each with a log line that names what was refused.
+"""
+
+from __future__ import annotations
+
+import os
+from ctypes import c_double
+from pathlib import Path
+
+import fmpy
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Model, FMU3Slave, fmi3LogMessageCallback
+from fmpy.validation import validate_fmu
+
+from model_cases import CASES
+
+ALL_MODELS = [
+    "DoubleInvertedPendulum",
+    "Quadrotor",
+    "Manipulator",
+    "PendulumLqr",
+    "QuadrotorController",
+    "ManipulatorPd",
+]
+REPO_ROOT = Path(__file__).resolve().parents[2]
+TIME_VALUE_REFERENCE = 1000000002
+
+
+def fmi3_fmu(model: str) -> Path:
+    """The FMI 3.0 FMU of `model` beside the FMI 2.0 one (`$FMU_DIR/fmi3/`)."""
+    base = Path(os.environ.get("FMU_DIR", REPO_ROOT / "target" / "fmu"))
+    path = base / "fmi3" / f"{model}.fmu"
+    if not path.is_file():
+        pytest.fail(f"{path} not found: `cargo xtask package-fmus` writes it", pytrace=False)
+    return path
+
+
+class Log:
+    """fmi3LogMessageCallback that keeps every message."""
+
+    def __init__(self):
+        self.lines: list[tuple[int, str, str]] = []
+
+        def record(_env, status, category, message):
+            self.lines.append((status, category.decode(), message.decode()))
+
+        self.callback = fmi3LogMessageCallback(record)
+
+    def text(self) -> str:
+        return "\n".join(m for _, _, m in self.lines)
+
+
+def open3(model: str, tmp_path: Path, kind, **instantiate):
+    fmu = fmi3_fmu(model)
+    description = read_model_description(str(fmu))
+    unzipdir = tmp_path / f"{model}_{kind.__name__}"
+    if not unzipdir.exists():
+        extract(str(fmu), unzipdir=str(unzipdir))
+    interface = description.modelExchange if kind is FMU3Model else description.coSimulation
+    instance = kind(
+        guid=description.guid,
+        unzipDirectory=str(unzipdir),
+        modelIdentifier=interface.modelIdentifier,
+        instanceName="fmi3",
+    )
+    instance.log = Log()
+    instance.description = description
+    instance.vr = {v.name: v.valueReference for v in description.modelVariables}
+    instance.instantiate(logMessage=instance.log.callback, **instantiate)
+    return instance
+
+
+def start_values(model: str) -> dict[str, float]:
+    case = CASES.get(model)
+    if case is None:
+        return {}
+    return {**case.parameters, **case.start}
+
+
+@pytest.mark.parametrize("model", ALL_MODELS)
+def test_fmpy_validates_the_fmi3_fmu_without_problems(model):
+    assert validate_fmu(str(fmi3_fmu(model))) == []
+
+
+@pytest.mark.parametrize("model", ALL_MODELS)
+def test_fmi3_description_is_the_checked_in_copy_and_carries_the_fmi2_guid(model, fmu_path):
+    import zipfile
+
+    with zipfile.ZipFile(fmi3_fmu(model)) as archive:
+        packaged = archive.read("modelDescription.xml")
+        names = archive.namelist()
+    assert f"binaries/x86_64-linux/{model}.so" in names
+    checked_in = (REPO_ROOT / "modelDescription" / "fmi3" / f"{model}.xml").read_bytes()
+    assert packaged == checked_in, f"modelDescription/fmi3/{model}.xml differs from the packaged one"
+    fmi3 = read_model_description(str(fmi3_fmu(model)))
+    fmi2 = read_model_description(str(fmu_path(model)))
+    assert fmi3.fmiVersion == "3.0" and fmi3.guid == fmi2.guid
+    independent = [v for v in fmi3.modelVariables if v.causality == "independent"]
+    assert [v.name for v in independent] == ["time"]
+    # The same variables, value references and start values as the FMI 2.0 description.
+    assert [(v.name, v.valueReference, v.start) for v in fmi3.modelVariables if v.causality != "independent"] == [
+        (v.name, v.valueReference, v.start) for v in fmi2.modelVariables
+    ]
+
+
+def controller_inputs(path: Path):
+    """Slow sines on every input of a model without states (a controller), so that its
+    outputs move; small, so that no saturation holds them constant."""
+    description = read_model_description(str(path))
+    names = [v.name for v in description.modelVariables if v.causality == "input"]
+    t = np.linspace(0.0, 1.0, 101)
+    signal = np.zeros(len(t), dtype=[("time", np.float64)] + [(n, np.float64) for n in names])
+    signal["time"] = t
+    for k, name in enumerate(names):
+        signal[name] = 1e-3 * np.sin(2.0 * t + k)
+    return signal
+
+
+def simulate(path: Path, model: str, fmi_type: str):
+    stop = CASES[model].stop if model in CASES else 1.0
+    return fmpy.simulate_fmu(
+        str(path),
+        fmi_type=fmi_type,
+        stop_time=stop,
+        output_interval=0.01,
+        start_values=start_values(model),
+        input=None if model in CASES else controller_inputs(path),
+        relative_tolerance=1e-8 if fmi_type == "ModelExchange" else None,
+    )
+
+
+@pytest.mark.parametrize("model", ALL_MODELS)
+def test_co_simulation_is_bitwise_the_fmi2_trajectory(model, fmu_path):
+    fmi3 = simulate(fmi3_fmu(model), model, "CoSimulation")
+    fmi2 = simulate(fmu_path(model), model, "CoSimulation")
+    assert fmi3.dtype.names == fmi2.dtype.names and len(fmi3) == len(fmi2) > 10
+    for name in fmi2.dtype.names:
+        np.testing.assert_array_equal(fmi3[name], fmi2[name], err_msg=name)
+    # The run moved: at least one output changed (a constant trajectory would compare equal too).
+    assert any(np.ptp(fmi2[n]) > 0 for n in fmi2.dtype.names if n != "time")
+
+
+@pytest.mark.parametrize("model", ALL_MODELS)
+def test_model_exchange_through_cvode_agrees_with_the_fmi2_fmu(model, fmu_path):
+    fmi3 = simulate(fmi3_fmu(model), model, "ModelExchange")
+    fmi2 = simulate(fmu_path(model), model, "ModelExchange")
+    assert fmi3.dtype.names == fmi2.dtype.names and len(fmi3) == len(fmi2) > 10
+    for name in fmi2.dtype.names:
+        # The same integrator on the same right-hand side: the same numbers.
+        np.testing.assert_array_equal(fmi3[name], fmi2[name], err_msg=name)
+
+
+def model_exchange_at_case(model: str, tmp_path: Path):
+    m = open3(model, tmp_path, FMU3Model)
+    values = start_values(model)
+    names = [n for n in values if n in CASES[model].parameters] if model in CASES else []
+    if names:
+        m.setFloat64([m.vr[n] for n in names], [values[n] for n in names])
+    m.enterInitializationMode(startTime=0.0)
+    rest = [n for n in values if n not in names]
+    if rest:
+        m.setFloat64([m.vr[n] for n in rest], [values[n] for n in rest])
+    m.exitInitializationMode()
+    m.updateDiscreteStates()
+    m.enterContinuousTimeMode()
+    return m
+
+
+def get_states(m, nx: int) -> list[float]:
+    x = (c_double * nx)()
+    if nx:
+        m.getContinuousStates(x, nx)
+    return list(x)
+
+
+def set_states(m, x: list[float]) -> None:
+    m.setContinuousStates((c_double * len(x))(*x), len(x))
+
+
+def jacobian_by_differences(m, nx, states, inputs, unknowns):
+    """Central differences of the unknowns (derivatives, outputs) by the knowns (states, inputs)."""
+    x0 = get_states(m, nx)
+    u0 = m.getFloat64(inputs) if inputs else []
+    columns = []
+    for j in range(nx + len(inputs)):
+        h = 1e-6 * max(1.0, abs((x0 + u0)[j]))
+        result = []
+        for sign in (1, -1):
+            if j < nx:
+                x = list(x0)
+                x[j] += sign * h
+                set_states(m, x)
+            else:
+                u = list(u0)
+                u[j - nx] += sign * h
+                m.setFloat64(inputs, u)
+            result.append(np.array(m.getFloat64(unknowns)))
+            if nx:
+                set_states(m, x0)
+            if inputs:
+                m.setFloat64(inputs, u0)
+        columns.append((result[0] - result[1]) / (2 * h))
+    return np.array(columns).T
+
+
+@pytest.mark.parametrize("model", ALL_MODELS)
+def test_directional_and_adjoint_derivatives_against_central_differences(model, tmp_path):
+    m = model_exchange_at_case(model, tmp_path)
+    try:
+        d = m.description
+        states = [v.valueReference for v in d.modelVariables if v.derivative is not None]
+        derivatives = [v.valueReference for v in d.modelVariables if v.derivative is not None]
+        states = [v.derivative.valueReference for v in d.modelVariables if v.derivative is not None]
+        inputs = [v.valueReference for v in d.modelVariables if v.causality == "input"]
+        outputs = [v.valueReference for v in d.modelVariables if v.causality == "output"]
+        unknowns = derivatives + outputs
+        knowns = states + inputs
+        nx = len(states)
+        exact = np.array(
+            [m.getDirectionalDerivative(unknowns, [k], [1.0]) for k in knowns]
+        ).T
+        numeric = jacobian_by_differences(m, nx, states, inputs, unknowns)
+        scale = np.maximum(1.0, np.abs(exact))
+        assert np.max(np.abs(exact - numeric) / scale) < 1e-6
+        assert np.max(np.abs(exact)) > 0
+        # The adjoint: J^T w, for a seed w on the unknowns.
+        w = np.random.default_rng(7).standard_normal(len(unknowns))
+        adjoint = np.array(m.getAdjointDerivative(unknowns, knowns, list(w), nSensitivity=len(knowns)))
+        np.testing.assert_allclose(adjoint, exact.T @ w, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(adjoint, numeric.T @ w, rtol=1e-6, atol=1e-6 * np.max(np.abs(adjoint)))
+    finally:
+        m.terminate()
+        m.freeInstance()
+
+
+def run_steps(s, outputs, t, n, h=0.01):
+    rows = []
+    for _ in range(n):
+        event, terminate, early, last = s.doStep(t, h)
+        assert (event, terminate, early) == (False, False, False)
+        t += h
+        assert last == t
+        rows.append(s.getFloat64(outputs))
+    return np.array(rows), t
+
+
+@pytest.mark.parametrize("model", ["DoubleInvertedPendulum", "Quadrotor", "Manipulator"])
+def test_fmu_state_round_trip_continues_bitwise_and_fmi2_state_bytes_are_refused(model, tmp_path, fmu_path):
+    s = open3(model, tmp_path, FMU3Slave)
+    try:
+        outputs = [v.valueReference for v in s.description.modelVariables if v.causality == "output"]
+        s.enterInitializationMode(startTime=0.0)
+        values = CASES[model].start
+        s.setFloat64([s.vr[n] for n in values], list(values.values()))
+        s.exitInitializationMode()
+        _, t = run_steps(s, outputs, 0.0, 20)
+        state = s.getFMUState()
+        serialized = s.serializeFMUState(state)
+        s.freeFMUState(state)
+        first, _ = run_steps(s, outputs, t, 30)
+        restored = s.deserializeFMUState(serialized)
+        s.setFMUState(restored)
+        assert s.getFloat64([TIME_VALUE_REFERENCE]) == [t]
+        again, _ = run_steps(s, outputs, t, 30)
+        np.testing.assert_array_equal(again, first)
+        s.freeFMUState(restored)
+
+        # FMI 2.0 state bytes of the same model and interface: refused, with a log line.
+        description = read_model_description(str(fmu_path(model)))
+        unzipdir = tmp_path / "fmi2"
+        extract(str(fmu_path(model)), unzipdir=str(unzipdir))
+        fmi2 = FMU2Slave(guid=description.guid, unzipDirectory=str(unzipdir),
+                         modelIdentifier=model, instanceName="fmi2")
+        fmi2.instantiate()
+        fmi2.setupExperiment(startTime=0.0)
+        fmi2.enterInitializationMode()
+        fmi2.exitInitializationMode()
+        fmi2_state = fmi2.getFMUstate()
+        fmi2_bytes = fmi2.serializeFMUstate(fmi2_state)
+        fmi2.freeFMUstate(fmi2_state)
+        fmi2.terminate()
+        fmi2.freeInstance()
+        with pytest.raises(FMICallException):
+            s.deserializeFMUState(fmi2_bytes)
+        assert "fmi3DeserializeFMUState" in s.log.text()
+    finally:
+        s.freeInstance()
+
+
+def test_types_without_variables_scheduled_execution_and_event_mode_are_refused(tmp_path):
+    model = "DoubleInvertedPendulum"
+    s = open3(model, tmp_path, FMU3Slave)
+    try:
+        # Each refusal is an fmi3Error, which leaves the instance in the error state: reset.
+        for getter in (s.getInt32, s.getBoolean, s.getUInt64, s.getFloat32):
+            s.enterInitializationMode(startTime=0.0)
+            with pytest.raises(FMICallException):
+                getter([s.vr["q1"]])
+            s.reset()
+        s.enterInitializationMode(startTime=0.0)
+        with pytest.raises(FMICallException):
+            s.setFloat64([TIME_VALUE_REFERENCE], [1.0])
+        s.reset()
+        s.enterInitializationMode(startTime=0.0)
+        text = s.log.text()
+        assert f"value reference {s.vr['q1']} is not an Int32 variable" in text
+        assert f"value reference {s.vr['q1']} is not an Boolean variable" in text
+        assert "time, the independent variable" in text
+        # The Enumeration solver is an Int64, as FMI 3.0 accesses Enumerations.
+        assert s.getInt64([s.vr["solver"]]) == [2]
+    finally:
+        s.freeInstance()
+    log = Log()
+    fmu = fmi3_fmu(model)
+    description = read_model_description(str(fmu))
+    unzipdir = tmp_path / "se"
+    extract(str(fmu), unzipdir=str(unzipdir))
+    slave = FMU3Slave(guid=description.guid, unzipDirectory=str(unzipdir),
+                      modelIdentifier=model, instanceName="se")
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        slave.instantiate(logMessage=log.callback, eventModeUsed=True)
+    assert "eventModeUsed = true" in log.text()
+    from fmpy.fmi3 import (fmi3Boolean, fmi3ClockUpdateCallback, fmi3InstanceEnvironment,
+                            fmi3LockPreemptionCallback, fmi3UnlockPreemptionCallback)
+    se = slave.fmi3InstantiateScheduledExecution
+    instance = se(b"se", description.guid.encode(), str(unzipdir).encode(), fmi3Boolean(False), fmi3Boolean(False),
+                  fmi3InstanceEnvironment(), log.callback, fmi3ClockUpdateCallback(),
+                  fmi3LockPreemptionCallback(), fmi3UnlockPreemptionCallback())
+    assert not instance
+    assert "not Scheduled Execution" in log.text()
+    slave.freeLibrary()
