@@ -111,6 +111,11 @@ impl Hash {
             h = h.tag(exponents[i] as u8);
             i += 1;
         }
+        // Only a factor or offset that is not the default enters, so that the GUIDs of units
+        // without one stay what they were before units had them.
+        if b.factor != 1.0 || b.offset != 0.0 {
+            h = h.tag(0xf0).f64(b.factor).f64(b.offset);
+        }
         h = h.len(unit.display_units.len());
         let mut i = 0;
         while i < unit.display_units.len() {
@@ -296,7 +301,17 @@ mod tests {
         restarted.parameters = Vec::leak(parameters.to_vec());
         let mut experiment = base;
         experiment.default_experiment.tolerance *= 0.5;
-        for changed in [described, restarted, experiment] {
+        let rescaled = |unit: crate::declaration::Unit| {
+            let mut parameter = base.parameters[0];
+            parameter.unit = unit;
+            let mut model = base;
+            model.parameters = Vec::leak(vec![parameter, base.parameters[1]]);
+            model
+        };
+        let unit = base.parameters[0].unit;
+        let scaled = rescaled(unit.factor(1000.0));
+        let shifted = rescaled(unit.offset(273.15));
+        for changed in [described, restarted, experiment, scaled, shifted] {
             assert_ne!(guid_of(&changed), original);
         }
     }
