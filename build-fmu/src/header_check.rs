@@ -36,9 +36,20 @@ pub(crate) fn official_headers(python: &Path) -> Result<PathBuf, String> {
 /// Compiles the check file with `prototypes` as the generated header: the compiler's
 /// messages when it refuses.
 fn compile(headers: &Path, name: &str, prototypes: &str) -> Result<Result<(), String>, String> {
-    let dir = target_dir().join("header-check").join(name);
+    compile_as("fmi2", headers, name, prototypes)
+}
+
+/// [`compile`] for the standard `fmi` ("fmi2" or "fmi3"): `tests/conformance/<fmi>_header_check.c`
+/// with `fmu_rs_<fmi>_prototypes.h`.
+fn compile_as(
+    fmi: &str,
+    headers: &Path,
+    name: &str,
+    prototypes: &str,
+) -> Result<Result<(), String>, String> {
+    let dir = target_dir().join("header-check").join(fmi).join(name);
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    std::fs::write(dir.join("fmu_rs_fmi2_prototypes.h"), prototypes)
+    std::fs::write(dir.join(format!("fmu_rs_{fmi}_prototypes.h")), prototypes)
         .map_err(|e| format!("{}: {e}", dir.display()))?;
     let compiler = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
     let out = Command::new(&compiler)
@@ -47,7 +58,7 @@ fn compile(headers: &Path, name: &str, prototypes: &str) -> Result<Result<(), St
         .arg(&dir)
         .arg("-I")
         .arg(headers)
-        .arg(workspace_root().join("tests/conformance/fmi2_header_check.c"))
+        .arg(workspace_root().join(format!("tests/conformance/{fmi}_header_check.c")))
         .output()
         .map_err(|e| format!("{compiler}: {e}"))?;
     Ok(match out.status.success() {
@@ -124,6 +135,53 @@ pub fn run(python: &Path) -> Result<(), String> {
         "header check: the {} exported functions agree with the official fmi2Functions.h; wrong \
          prototypes of fmi2DoStep, fmi2GetReal and fmi2FreeInstance are refused",
         SIGNATURES.len()
+    );
+    run_fmi3(&headers)
+}
+
+/// The same check for FMI 3.0: the table of [`fmu_core::fmi3_api`] against the official
+/// `fmi3Functions.h` beside the FMI 2.0 headers, and a wrong `fmi3DoStep` (a value where
+/// `lastSuccessfulTime` is a pointer) that must be refused.
+fn run_fmi3(headers: &Path) -> Result<(), String> {
+    use fmu_core::fmi3_api;
+    compile_as("fmi3", headers, "table", &fmi3_api::c_prototypes_header())?.map_err(
+        |messages| {
+            format!(
+            "the C prototypes of fmu-core's table of FMI 3.0 functions disagree with the official \
+             headers in {}:\n{messages}",
+            headers.display()
+        )
+        },
+    )?;
+    let wrong = fmi3_api::c_header_of(fmi3_api::SIGNATURES.iter().map(|s| {
+        if s.name != "fmi3DoStep" {
+            return c_prototype(s);
+        }
+        let mut arguments = s.arguments.to_vec();
+        arguments[7].1 = "fmi3Float64";
+        c_prototype(&Signature {
+            arguments: Box::leak(arguments.into_boxed_slice()),
+            ..*s
+        })
+    }));
+    match compile_as("fmi3", headers, "fmi3DoStep", &wrong)? {
+        Err(messages) if messages.contains("conflicting types for") && messages.contains("fmi3DoStep") => {}
+        Err(messages) => {
+            return Err(format!(
+                "the FMI 3.0 header check refused a wrong prototype of fmi3DoStep, but not for it:\n{messages}"
+            ))
+        }
+        Ok(()) => {
+            return Err(
+                "the FMI 3.0 header check accepted a wrong prototype of fmi3DoStep: it proves nothing"
+                    .to_string(),
+            )
+        }
+    }
+    println!(
+        "header check: the {} FMI 3.0 functions agree with the official fmi3Functions.h; a wrong \
+         prototype of fmi3DoStep is refused",
+        fmi3_api::SIGNATURES.len()
     );
     Ok(())
 }

@@ -538,6 +538,45 @@ macro_rules! signatures {
 
 crate::fmi3_api!(signatures);
 
+/// A C header with the prototype of every function of the table, as this Rust build exports
+/// them, the sizes of the types, and an X-macro list of the names (`FMU_RS_FMI3_FUNCTIONS(X)`).
+/// Compiled after the official `fmi3Functions.h` (`cargo xtask test`), a prototype that
+/// differs from the standard's is a "conflicting types" error.
+pub fn c_prototypes_header() -> String {
+    c_header_of(SIGNATURES.iter().map(crate::fmi2_api::c_prototype))
+}
+
+/// [`c_prototypes_header`] with other prototype lines (a test's deliberately wrong one).
+pub fn c_header_of(prototypes: impl Iterator<Item = String>) -> String {
+    use crate::c_types::*;
+    use std::mem::size_of;
+    let sizes = [
+        ("fmi3Instance", size_of::<fmi3Instance>()),
+        ("fmi3FMUState", size_of::<fmi3FMUState>()),
+        ("fmi3ValueReference", size_of::<fmi3ValueReference>()),
+        ("fmi3Float32", size_of::<fmi3Float32>()),
+        ("fmi3Float64", size_of::<fmi3Float64>()),
+        ("fmi3Int32", size_of::<fmi3Int32>()),
+        ("fmi3Int64", size_of::<fmi3Int64>()),
+        ("fmi3UInt64", size_of::<fmi3UInt64>()),
+        ("fmi3Boolean", size_of::<fmi3Boolean>()),
+        ("fmi3Byte", size_of::<fmi3Byte>()),
+        ("fmi3Clock", size_of::<fmi3Clock>()),
+        ("fmi3String", size_of::<fmi3String>()),
+        ("fmi3Status", size_of::<fmi3Status>()),
+        ("fmi3DependencyKind", size_of::<fmi3DependencyKind>()),
+        ("fmi3IntervalQualifier", size_of::<fmi3IntervalQualifier>()),
+        ("size_t", size_of::<size_t>()),
+    ];
+    crate::fmi2_api::c_header(
+        "fmi3",
+        prototypes,
+        &sizes,
+        "",
+        SIGNATURES.iter().map(|s| s.name),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

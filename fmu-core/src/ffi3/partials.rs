@@ -43,7 +43,11 @@ pub unsafe fn get_directional_derivative<M: Model>(
     const F: Function = Function::GetDirectionalDerivative;
     call::<M>(instance, F, |inst| {
         check_length(F, ("nSeed", n_seed), ("nKnowns", n_knowns))?;
-        check_length(F, ("nSensitivity", n_sensitivity), ("nUnknowns", n_unknowns))?;
+        check_length(
+            F,
+            ("nSensitivity", n_sensitivity),
+            ("nUnknowns", n_unknowns),
+        )?;
         let unknowns = host_slice(unknowns, n_unknowns, F, "unknowns")?;
         let knowns = host_slice(knowns, n_knowns, F, "knowns")?;
         let seed = host_slice(seed, n_seed, F, "seed")?;
