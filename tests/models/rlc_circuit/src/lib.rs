@@ -85,6 +85,7 @@ impl Model for RlcCircuit {
 }
 
 fmu_core::export_fmi2!(RlcCircuit);
+fmu_core::export_fmi3!(RlcCircuit);
 
 #[cfg(test)]
 mod tests {
