@@ -243,7 +243,7 @@ never_allowed! {
 }
 
 /// `fmi3GetNumberOfVariableDependencies`: not provided; the dependencies are in the
-/// ModelStructure of the modelDescription.xml (the shipped library holds no structure
+/// model structure of the modelDescription.xml (the shipped library holds no structure
 /// analysis).
 ///
 /// # Safety
@@ -256,7 +256,7 @@ pub unsafe fn get_number_of_variable_dependencies<M: Model>(
     call::<M>(instance, Function::GetNumberOfVariableDependencies, |_| {
         Err(FmiError::error(format!(
             "fmi3GetNumberOfVariableDependencies: value reference {vr}: not provided by this FMU; \
-             the dependencies are in the ModelStructure of its modelDescription.xml"
+             the dependencies are listed in its modelDescription.xml"
         )))
     })
 }
@@ -277,7 +277,7 @@ pub unsafe fn get_variable_dependencies<M: Model>(
     call::<M>(instance, Function::GetVariableDependencies, |_| {
         Err(FmiError::error(format!(
             "fmi3GetVariableDependencies: value reference {dependent}: not provided by this FMU; \
-             the dependencies are in the ModelStructure of its modelDescription.xml"
+             the dependencies are listed in its modelDescription.xml"
         )))
     })
 }
