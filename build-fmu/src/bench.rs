@@ -8,7 +8,8 @@
 //!    entry points linked from its rlib into the bench binary `benches/do_step.rs` (so that
 //!    Python's call overhead is not measured);
 //! 3. what an instance costs a native host: `.so` size, fmi2Instantiate + fmi2FreeInstance
-//!    and the first instance's resident memory (`bench_instantiate.rs`).
+//!    and the first instance's resident memory (`bench_instantiate.rs`);
+//! 4. sweep throughput of `python/fmu_sweep`, serially and on two dask workers (`sweeps.rs`).
 
 use std::process::Command;
 
@@ -66,5 +67,9 @@ pub fn run(update_readme: bool) -> Result<(), String> {
     for row in rows {
         println!("| {row} |");
     }
-    crate::bench_instantiate::run(&python)
+    crate::bench_instantiate::run(&python)?;
+    let ssp_dir = target_dir().join("ssp");
+    let systems: Vec<&'static crate::systems::System> = crate::systems::SYSTEMS.iter().collect();
+    crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
+    crate::sweeps::bench(&root, &python, &fmu_dir, &ssp_dir, update_readme)
 }
