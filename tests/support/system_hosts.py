@@ -31,12 +31,15 @@ The hosts:
   ``simulate_ssp`` does; Gauss-Seidel steps the FMUs in the SSD's order, each one's
   outputs feeding the next at once (the controller sees the plant's new state without the
   delay of one step).
+- ``jacobi-fmi3``: the Jacobi master on fmpy's ``FMU3Slave``, with the FMI 3.0 FMUs of the
+  same models (``$FMU_DIR/fmi3/``) and the SSD's start values.
 """
 
 from __future__ import annotations
 
 import ctypes
 import json
+import os
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
@@ -52,6 +55,7 @@ HOSTS = (
     "fmpy-ssp",
     "jacobi",
     "jacobi-zero-start",
+    "jacobi-fmi3",
     "gauss-seidel",
 )
 PARAMETER_SET = "initial"
@@ -190,36 +194,45 @@ def run_fmpy(ssp: Path, system: SystemFile, variables: list[str]) -> dict:
     }
 
 
-def run_own_master(ssp: Path, system: SystemFile, variables: list[str], scheme: str) -> dict:
+def run_own_master(ssp: Path, system: SystemFile, variables: list[str], scheme: str, standard: str = "fmi2") -> dict:
+    """The master written here; with ``standard="fmi3"`` on fmpy's ``FMU3Slave`` and the FMI 3.0
+    FMUs of the same models (``$FMU_DIR/fmi3/<Model>.fmu``), with the same start values."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
+    from fmpy.fmi3 import FMU3Slave
 
     workdir = Path(tempfile.mkdtemp(prefix="own_master_"))
     with zipfile.ZipFile(ssp) as archive:
         archive.extractall(workdir)
+    fmi3_dir = Path(os.environ.get("FMU_DIR", Path(__file__).resolve().parents[2] / "target" / "fmu")) / "fmi3"
     slaves, refs = {}, {}
     for c in system.components:
-        fmu = workdir / c.source
+        fmu = workdir / c.source if standard == "fmi2" else fmi3_dir / Path(c.source).name
         description = read_model_description(str(fmu))
         refs[c.name] = {v.name: v.valueReference for v in description.modelVariables}
-        slave = FMU2Slave(
+        slave = (FMU2Slave if standard == "fmi2" else FMU3Slave)(
             guid=description.guid,
             unzipDirectory=extract(str(fmu), unzipdir=str(workdir / c.name)),
             modelIdentifier=description.coSimulation.modelIdentifier,
             instanceName=c.name,
         )
         slave.instantiate()
-        slave.setupExperiment(startTime=0.0, stopTime=system.stop)
-        slave.enterInitializationMode()
+        if standard == "fmi2":
+            slave.setupExperiment(startTime=0.0, stopTime=system.stop)
+            slave.enterInitializationMode()
+            slave.get_values, slave.set_values = slave.getReal, slave.setReal
+        else:
+            slave.enterInitializationMode(startTime=0.0, stopTime=system.stop)
+            slave.get_values, slave.set_values = slave.getFloat64, slave.setFloat64
         if c.start_values:
-            slave.setReal([refs[c.name][n] for n in c.start_values], list(c.start_values.values()))
+            slave.set_values([refs[c.name][n] for n in c.start_values], list(c.start_values.values()))
         slaves[c.name] = slave
 
     def get(component: str, name: str) -> float:
-        return slaves[component].getReal([refs[component][name]])[0]
+        return slaves[component].get_values([refs[component][name]])[0]
 
     def put(component: str, name: str, value: float) -> None:
-        slaves[component].setReal([refs[component][name]], [value])
+        slaves[component].set_values([refs[component][name]], [value])
 
     def exchange(into: str | None = None) -> None:
         for start, out, end, inp in system.connections:
@@ -274,6 +287,8 @@ def run(host: str, path: Path, variables: list[str]) -> dict:
         return run_fmpy(ssp, system, variables)
     if host in ("jacobi", "jacobi-zero-start", "gauss-seidel"):
         return run_own_master(ssp, system, variables, host)
+    if host == "jacobi-fmi3":
+        return run_own_master(ssp, system, variables, "jacobi", standard="fmi3")
     raise SystemExit(f"unknown host {host}; the hosts are {', '.join(HOSTS)}")
 
 
