@@ -137,6 +137,7 @@ impl Model for DoubleInvertedPendulum {
 }
 
 fmu_core::export_fmi2!(DoubleInvertedPendulum);
+fmu_core::export_fmi3!(DoubleInvertedPendulum);
 
 #[cfg(test)]
 mod tests {

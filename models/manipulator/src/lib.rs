@@ -125,6 +125,7 @@ impl Model for Manipulator {
 }
 
 fmu_core::export_fmi2!(Manipulator);
+fmu_core::export_fmi3!(Manipulator);
 
 #[cfg(test)]
 mod tests {

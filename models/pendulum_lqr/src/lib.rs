@@ -86,6 +86,7 @@ impl Model for PendulumLqr {
 }
 
 fmu_core::export_fmi2!(PendulumLqr);
+fmu_core::export_fmi3!(PendulumLqr);
 
 #[cfg(test)]
 mod tests {
