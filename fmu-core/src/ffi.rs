@@ -2,7 +2,8 @@
 //! of FMI 2.0 (Model Exchange and Co-Simulation) for one model; each forwards to a generic
 //! function here, which checks the pointer and the call sequence of the instance's interface,
 //! catches panics, and turns a typed error into an `fmi2Status` plus one log line. Nothing
-//! unwinds into the host.
+//! unwinds into the host, and the arithmetic runs in the FMU's own floating-point
+//! environment ([`crate::fenv`]).
 //!
 //! Safety: every `unsafe fn` here has the same contract, FMI 2.0's pointer rules: a component
 //! is NULL or what `fmi2Instantiate` returned, and a non-NULL array holds as many elements as
@@ -13,7 +14,8 @@ use std::ffi::{c_char, c_int, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::c_types::*;
-use crate::fmu_state::FmuState;
+use crate::fenv::FmuEnvironment;
+use crate::fmu_state::{self, FmuState};
 use crate::instance::{FmiError, FmiResult, Instance};
 use crate::logging::{Category, Logger};
 use crate::model::Model;
@@ -67,6 +69,7 @@ unsafe fn call<M: Model>(
     function: Function,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
+    let _environment = FmuEnvironment::enter();
     let Some(component) = component::<M>(c) else {
         return status(Status::Error);
     };
@@ -200,6 +203,7 @@ pub unsafe fn instantiate<M: Model>(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
+    let _environment = FmuEnvironment::enter();
     let result = catch_unwind(AssertUnwindSafe(|| {
         if functions.is_null() {
             return std::ptr::null_mut();
@@ -560,11 +564,11 @@ unsafe fn fmu_state_of<'a>(state: fmi2FMUstate, function: Function) -> FmiResult
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: Function = Function::GetFMUstate;
     call::<M>(c, F, |inst| {
-        let slot = host_value(state, F, "FMUstate")?;
+        let slot = fmu_state::host_slot(state, F.c_name()).map_err(FmiError::error)?;
         if slot.is_null() {
             let mut fresh = FmuState::new();
             inst.save_fmu_state(&mut fresh.bytes);
-            *slot = FmuState::into_raw(fresh);
+            *slot = inst.fmu_states.hand_out(fresh);
         } else {
             inst.save_fmu_state(&mut fmu_state_of(*slot, F)?.bytes);
         }
@@ -589,12 +593,12 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// FMI 2.0 pointer rules.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: Function = Function::FreeFMUstate;
-    call::<M>(c, F, |_| {
-        let slot = host_value(state, F, "FMUstate")?;
+    call::<M>(c, F, |inst| {
+        let slot = fmu_state::host_slot(state, F.c_name()).map_err(FmiError::error)?;
         if slot.is_null() {
             return Ok(Status::Ok);
         }
-        FmuState::free(fmu_state_of(*slot, F)?);
+        inst.fmu_states.free(fmu_state_of(*slot, F)?);
         *slot = std::ptr::null_mut();
         Ok(Status::Ok)
     })
@@ -626,14 +630,15 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     const F: Function = Function::SerializeFMUstate;
     call::<M>(c, F, |_| {
         let saved = fmu_state_of(state, F)?;
-        if size != saved.bytes.len() {
+        // A larger buffer is fine (the size of the state is in its header).
+        let length = saved.bytes.len();
+        if size < length {
             return Err(FmiError::error(format!(
-                "{}: size = {size} is not the size of this FMU state, {} bytes (fmi2SerializedFMUstateSize)",
+                "{}: size = {size} is less than the size of this FMU state, {length} bytes (fmi2SerializedFMUstateSize)",
                 F.c_name(),
-                saved.bytes.len()
             )));
         }
-        host_slice_mut(buffer.cast::<u8>(), size, F, "serializedState")?
+        host_slice_mut(buffer.cast::<u8>(), size, F, "serializedState")?[..length]
             .copy_from_slice(&saved.bytes);
         Ok(Status::Ok)
     })
@@ -653,7 +658,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     const F: Function = Function::DeSerializeFMUstate;
     call::<M>(c, F, |inst| {
         let bytes = host_slice(buffer.cast::<u8>(), size, F, "serializedState")?;
-        let slot = host_value(state, F, "FMUstate")?;
+        let slot = fmu_state::host_slot(state, F.c_name()).map_err(FmiError::error)?;
         let reused = match slot.is_null() {
             true => None,
             false => Some(fmu_state_of(*slot, F)?),
@@ -667,7 +672,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             None => {
                 let mut fresh = FmuState::new();
                 fresh.bytes.extend_from_slice(bytes);
-                *slot = FmuState::into_raw(fresh);
+                *slot = inst.fmu_states.hand_out(fresh);
             }
         }
         Ok(Status::Ok)

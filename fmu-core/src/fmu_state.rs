@@ -22,6 +22,9 @@
 //! (another model's, truncated, oversized, garbage, another version, a value out of range) is
 //! refused with a reason before anything is written into an instance.
 
+use std::ptr::NonNull;
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use sha2::{Digest, Sha256};
 
 use crate::c_types::fmi2FMUstate;
@@ -377,7 +380,9 @@ const FREED: u64 = 0xdead_dead_dead_dead;
 /// What an `fmi2FMUstate` points to.
 #[repr(C)]
 pub struct FmuState {
-    magic: u64,
+    /// [`STATE_MAGIC`] while the state is live, [`FREED`] once a host freed it (atomic: the
+    /// instance that made it may release it while another instance of the host's marks it).
+    magic: AtomicU64,
     /// The state in the serialized layout above.
     pub bytes: Vec<u8>,
 }
@@ -385,13 +390,9 @@ pub struct FmuState {
 impl FmuState {
     pub fn new() -> Box<FmuState> {
         Box::new(FmuState {
-            magic: STATE_MAGIC,
+            magic: AtomicU64::new(STATE_MAGIC),
             bytes: Vec::new(),
         })
-    }
-
-    pub fn into_raw(state: Box<FmuState>) -> fmi2FMUstate {
-        Box::into_raw(state).cast()
     }
 
     /// The FMU state behind a host's pointer, `None` for NULL or a pointer that does not
@@ -399,7 +400,7 @@ impl FmuState {
     ///
     /// # Safety
     /// `pointer` is NULL, or points to at least 8 readable bytes; when those carry the mark,
-    /// it is a live pointer from [`FmuState::into_raw`].
+    /// it is a live pointer from [`HandedOut::hand_out`].
     pub unsafe fn from_raw<'a>(pointer: fmi2FMUstate) -> Option<&'a mut FmuState> {
         if pointer.is_null() {
             return None;
@@ -409,14 +410,99 @@ impl FmuState {
         (mark == STATE_MAGIC).then(|| &mut *(pointer as *mut FmuState))
     }
 
-    /// Frees an FMU state from [`FmuState::into_raw`], erasing its mark first so that a
-    /// pointer kept by mistake is less likely to be taken for a live one.
+    fn is_live(&self) -> bool {
+        self.magic.load(Ordering::Acquire) == STATE_MAGIC
+    }
+}
+
+/// The host's `fmi2FMUstate*` argument (of fmi2GetFMUstate, fmi2FreeFMUstate,
+/// fmi2DeSerializeFMUstate) as the variable it points to, refusing NULL and a pointer to an
+/// FMU state itself: a host that passes `state` where `&state` is expected would otherwise
+/// make the FMU take the state's mark for a pointer.
+///
+/// # Safety
+/// `slot` is NULL or points to at least 8 readable bytes (an `fmi2FMUstate`, if the host
+/// keeps to the standard).
+pub unsafe fn host_slot<'a>(
+    slot: *mut fmi2FMUstate,
+    function: &str,
+) -> Result<&'a mut fmi2FMUstate, String> {
+    if slot.is_null() {
+        return Err(format!(
+            "{function}: FMUstate is NULL; it must point to the variable that holds an FMU state"
+        ));
+    }
+    if FmuState::from_raw(slot.cast()).is_some() {
+        return Err(format!(
+            "{function}: FMUstate = {slot:p} is an FMU state itself, not the address of the variable holding \
+             one (the argument is an fmi2FMUstate*); nothing was changed"
+        ));
+    }
+    Ok(&mut *slot)
+}
+
+/// The FMU states an instance handed out and the host has not freed: FMI 2.0 (§2.1.6,
+/// fmi2FreeInstance) has the FMU release every resource its functions allocated, so
+/// freeing the instance frees them, each marked freed first (a later use of a pointer whose
+/// memory was not reused yet is then refused, not followed).
+#[derive(Default)]
+pub struct HandedOut(Vec<NonNull<FmuState>>);
+
+impl HandedOut {
+    /// Hands a new FMU state to the host, kept until the host or the instance frees it.
+    pub fn hand_out(&mut self, state: Box<FmuState>) -> fmi2FMUstate {
+        self.reclaim();
+        let raw = NonNull::from(Box::leak(state));
+        self.0.push(raw);
+        raw.as_ptr().cast()
+    }
+
+    /// How many FMU states of this instance are live.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// Frees an FMU state a host gives back: its memory at once when this instance made it;
+    /// one of another instance (of the same FMU) is marked freed, and that instance releases
+    /// its memory.
     ///
     /// # Safety
     /// `state` came from [`FmuState::from_raw`] and is not used again.
-    pub unsafe fn free(state: &mut FmuState) {
-        state.magic = FREED;
-        drop(Box::from_raw(state as *mut FmuState));
+    pub unsafe fn free(&mut self, state: &mut FmuState) {
+        state.magic.store(FREED, Ordering::Release);
+        let pointer: *mut FmuState = state;
+        if let Some(i) = self.0.iter().position(|p| p.as_ptr() == pointer) {
+            self.0.swap_remove(i);
+            drop(Box::from_raw(pointer));
+        }
+    }
+
+    /// Releases the memory of states another instance marked freed.
+    fn reclaim(&mut self) {
+        self.0.retain(|pointer| {
+            // SAFETY: every pointer kept here is one of ours, not yet released.
+            let live = unsafe { pointer.as_ref() }.is_live();
+            if !live {
+                drop(unsafe { Box::from_raw(pointer.as_ptr()) });
+            }
+            live
+        });
+    }
+}
+
+impl Drop for HandedOut {
+    fn drop(&mut self) {
+        for pointer in self.0.drain(..) {
+            // SAFETY: as in `reclaim`; the host cannot use these after fmi2FreeInstance.
+            unsafe {
+                pointer.as_ref().magic.store(FREED, Ordering::Release);
+                drop(Box::from_raw(pointer.as_ptr()));
+            }
+        }
     }
 }
 
@@ -575,10 +661,47 @@ mod tests {
             assert!(FmuState::from_raw(std::ptr::null_mut()).is_none());
             let mut foreign = [0u64; 4];
             assert!(FmuState::from_raw(foreign.as_mut_ptr().cast()).is_none());
-            let raw = FmuState::into_raw(FmuState::new());
+            let mut handed_out = HandedOut::default();
+            let raw = handed_out.hand_out(FmuState::new());
             let state = FmuState::from_raw(raw).expect("a live FMU state");
             state.bytes.extend_from_slice(b"abc");
-            FmuState::free(state);
+            handed_out.free(state);
+            assert!(handed_out.is_empty());
+        }
+    }
+
+    #[test]
+    fn a_state_freed_through_another_instance_is_marked_and_released_by_its_own() {
+        unsafe {
+            let (mut own, mut other) = (HandedOut::default(), HandedOut::default());
+            let raw = own.hand_out(FmuState::new());
+            other.free(FmuState::from_raw(raw).expect("live"));
+            assert_eq!(
+                own.len(),
+                1,
+                "the memory stays with the instance that made it"
+            );
+            let second = own.hand_out(FmuState::new());
+            assert_eq!(
+                own.len(),
+                1,
+                "the freed one is released when the next is handed out"
+            );
+            assert!(FmuState::from_raw(second).is_some());
+        }
+    }
+
+    #[test]
+    fn a_pointer_to_an_fmu_state_where_its_address_is_expected_is_refused() {
+        unsafe {
+            let mut handed_out = HandedOut::default();
+            let mut state = handed_out.hand_out(FmuState::new());
+            let wrong = host_slot(state.cast(), "fmi2FreeFMUstate").unwrap_err();
+            assert!(wrong.contains("is an FMU state itself"), "{wrong}");
+            assert!(host_slot(std::ptr::null_mut(), "fmi2FreeFMUstate").is_err());
+            let copy = state;
+            let slot = host_slot(&mut state, "fmi2FreeFMUstate").expect("the address of a state");
+            assert_eq!(*slot, copy);
         }
     }
 }

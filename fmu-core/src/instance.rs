@@ -4,11 +4,12 @@
 //!
 //! The functions of one interface or capability live in submodules: `model_exchange` (the
 //! Model Exchange functions), `partials` (directional derivatives, input and output
-//! derivatives) and `snapshot` (FMU states).
+//! derivatives), `snapshot` (FMU states) and `time` (the rules of communication points).
 
 mod model_exchange;
 mod partials;
 mod snapshot;
+pub mod time;
 
 use std::marker::PhantomData;
 use std::path::PathBuf;
@@ -16,6 +17,7 @@ use std::path::PathBuf;
 use crate::c_types::Status;
 use crate::declaration::{ModelDeclaration, Slot};
 use crate::derivatives::{Duals, InputPolynomials};
+use crate::fmu_state::HandedOut;
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::solver::settings::{
@@ -105,12 +107,6 @@ pub struct ExperimentSetup {
     pub stop_time: Option<f64>,
 }
 
-/// How far `currentCommunicationPoint` may differ from the instance's time and still count
-/// as rounding: a billionth of the time or of the step, whichever is larger.
-pub fn communication_point_tolerance(time: f64, point: f64, h: f64) -> f64 {
-    1e-9 * time.abs().max(point.abs()).max(h.abs())
-}
-
 pub struct Instance<M: Model> {
     pub logger: Logger,
     /// Model Exchange or Co-Simulation, fixed at instantiation.
@@ -138,6 +134,8 @@ pub struct Instance<M: Model> {
     input_polynomials: InputPolynomials,
     /// Work arrays of the dual-number evaluations.
     duals: Duals,
+    /// The FMU states handed to the host and not freed yet, freed with the instance.
+    pub fmu_states: HandedOut,
     _model: PhantomData<M>,
 }
 
@@ -164,6 +162,7 @@ impl<M: Model> Instance<M> {
             step_start: vec![0.0; decl.states.len()],
             input_polynomials: InputPolynomials::new(decl.inputs.len()),
             duals: Duals::new(decl),
+            fmu_states: HandedOut::default(),
             _model: PhantomData,
         }
     }
@@ -370,7 +369,32 @@ impl<M: Model> Instance<M> {
                 _ => self.values.get(self.slot("fmi2GetReal", vr)?),
             };
         }
-        Ok(Status::Ok)
+        self.discard_non_finite("fmi2GetReal", "", vrs, out)
+    }
+
+    /// `fmi2Discard` naming the first value of `out` (read for `vrs`) that is not finite:
+    /// no read returns fmi2OK with one (states a host set in Model Exchange can overflow a
+    /// derivative or an output, and values before initialization need not be defined).
+    pub(crate) fn discard_non_finite(
+        &self,
+        function: &str,
+        what: &str,
+        vrs: &[u32],
+        out: &[f64],
+    ) -> FmiResult {
+        let Some((&vr, &value)) = vrs.iter().zip(out).find(|(_, v)| !v.is_finite()) else {
+            return Ok(Status::Ok);
+        };
+        let name = match self.slots.binary_search_by_key(&vr, |(r, _)| *r) {
+            Ok(i) => M::DECLARATION.name_of(self.slots[i].1),
+            Err(_) => format!("value reference {vr}"),
+        };
+        Err(FmiError::discard(format!(
+            "{function}: {what}{name} (value reference {vr}) = {value} is not finite at t = {} in state {}; \
+             the values read are not usable",
+            self.time,
+            self.state.name()
+        )))
     }
 
     /// Why a fixed parameter may not be set now.
@@ -497,32 +521,12 @@ impl<M: Model> Instance<M> {
 
     /// Integrates from `point` to `point + h`.
     pub fn do_step(&mut self, point: f64, h: f64) -> FmiResult {
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(FmiError::error(format!(
-                "fmi2DoStep: communicationStepSize = {h} must be finite and > 0"
-            )));
-        }
-        if !point.is_finite() {
-            return Err(FmiError::error(format!(
-                "fmi2DoStep: currentCommunicationPoint = {point} must be finite"
-            )));
-        }
-        let tolerance = communication_point_tolerance(self.time, point, h);
-        if (point - self.time).abs() > tolerance {
-            return Err(FmiError::error(format!(
-                "fmi2DoStep: currentCommunicationPoint = {point} is not the FMU's time {} (a gap of {:e} s, \
-                 more than rounding): steps must follow each other",
-                self.time,
-                point - self.time
-            )));
-        }
-        if let Some(stop) = self.experiment.stop_time {
-            if point + h > stop + communication_point_tolerance(stop, point + h, h) {
-                return Err(FmiError::error(format!(
-                    "fmi2DoStep: a step of h = {h} from t = {point} ends past the stop time {stop} of fmi2SetupExperiment"
-                )));
-            }
-        }
+        let ExperimentSetup {
+            start_time,
+            stop_time,
+            ..
+        } = self.experiment;
+        let end = time::check_step(self.time, start_time, stop_time, point, h)?;
         let (settings, rtol) = (self.solver, self.relative_tolerance());
         let Values {
             parameters,
@@ -542,7 +546,7 @@ impl<M: Model> Instance<M> {
             .integrate(settings, rtol, &mut rhs, point, h, states);
         // The inputs' polynomials move on to the point reached (the same `t - point` as the
         // right-hand side saw there, so the derivative the integrator remembers holds).
-        let reached = result.map_or_else(|failure| failure.time(), |()| point + h);
+        let reached = result.map_or_else(|failure| failure.time(), |()| end);
         self.input_polynomials
             .advance(&mut self.values.inputs, reached - point);
         // The derivatives and outputs at the point reached, which hosts read next: finite

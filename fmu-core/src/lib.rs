@@ -12,6 +12,7 @@
 pub mod c_types;
 pub mod declaration;
 pub mod derivatives;
+pub mod fenv;
 pub mod ffi;
 pub mod fmu_state;
 pub mod instance;

@@ -100,6 +100,13 @@ pub trait Model: 'static {
     fn check_parameters(_p: &[f64]) -> Result<(), String> {
         Ok(())
     }
+
+    /// Rules a state vector a host sets as a whole (`fmi2SetContinuousStates`) must meet
+    /// beyond being finite, as a message naming the states and the rule; nothing is set when
+    /// it fails. (Every value is finite when this is called.)
+    fn check_states(_x: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 #[cfg(test)]

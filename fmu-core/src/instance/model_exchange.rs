@@ -72,6 +72,8 @@ impl<M: Model> Instance<M> {
                 decl.states[i].name, x[i]
             )));
         }
+        M::check_states(x)
+            .map_err(|rule| FmiError::error(format!("{F}: {rule}; nothing was set")))?;
         self.values.states.copy_from_slice(x);
         self.computed_valid = false;
         Ok(Status::Ok)

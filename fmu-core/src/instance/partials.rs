@@ -105,7 +105,7 @@ impl<M: Model> Instance<M> {
         for (&vr, o) in unknowns.iter().zip(out.iter_mut()) {
             *o = self.duals.tangent(self.slot(F, vr)?);
         }
-        Ok(Status::Ok)
+        self.discard_non_finite(F, "the derivative of ", unknowns, out)
     }
 
     /// Sets derivatives of inputs, all or none; a step then extrapolates the inputs with them.
@@ -169,7 +169,7 @@ impl<M: Model> Instance<M> {
                 .time_derivative(slot, order, &self.values.derivatives)
                 .unwrap_or(f64::NAN);
         }
-        Ok(Status::Ok)
+        self.discard_non_finite(F, "a time derivative of ", vrs, out)
     }
 }
 

@@ -42,6 +42,9 @@ pub enum ErrorEstimate {
 const SAFETY: f64 = 0.9;
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
+/// The least first step the starting-step heuristic proposes, in roundings of t
+/// (`f64::EPSILON |t|`): 2^8, so that time resolves the first steps to 0.4 %.
+const MIN_GUESS_ROUNDINGS: f64 = 256.0;
 /// The most stages of any tableau here (DOP853).
 const MAX_STAGES: usize = 12;
 
@@ -106,8 +109,9 @@ impl EmbeddedRk {
             let last = proposed * 1.01 >= remaining;
             let step = if last { remaining } else { proposed };
             // A step shortened to land on t_end may be tiny; one cut down by the error
-            // control may not be smaller than time can resolve.
-            if !last && step < 16.0 * f64::EPSILON * t.abs().max(t_end.abs()) {
+            // control must still advance time (steps are measured as `t_next - t`, so a
+            // step of a few ulps of t is exact, only coarse).
+            if !last && t + step <= t {
                 break Err(if last_trial_non_finite {
                     SolverFailure::NonFinite { time: t }
                 } else {
@@ -138,11 +142,14 @@ impl EmbeddedRk {
                     if last {
                         // A step cut short to land on t_end says little about the step the
                         // solution allows; keep the longer proposal for the next call.
+                        // Finite, so that an FMU state can carry it (a step of 1.7e308
+                        // would propose ten times that).
                         carried.next_step = if step < proposed {
                             next_proposal.max(proposed)
                         } else {
                             next_proposal
-                        };
+                        }
+                        .min(f64::MAX);
                         break Ok(());
                     }
                     t = t_next;
@@ -273,8 +280,11 @@ impl EmbeddedRk {
         let f1 = &mut rest[..n];
         let d0 = scaled_rms(x.iter().copied(), scale);
         let d1 = scaled_rms(f0.iter().copied(), scale);
+        // Hairer's fallback of 1e-6 s, but never fewer than MIN_GUESS_ROUNDINGS roundings of
+        // t: at t = 1.7e9 s, 1e-6 s is 4 ulps, a step time can barely resolve.
+        let at_least = MIN_GUESS_ROUNDINGS * f64::EPSILON * t0.abs().max((t0 + h).abs());
         let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
+            1e-6f64.max(at_least)
         } else {
             0.01 * d0 / d1
         }
@@ -286,7 +296,7 @@ impl EmbeddedRk {
         f(t0 + h0, stage, f1);
         let d2 = scaled_rms(f1.iter().zip(f0.iter()).map(|(a, b)| a - b), scale) / h0;
         let h1 = if d1.max(d2) <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
+            (h0 * 1e-3).max(1e-6).max(at_least)
         } else {
             (0.01 / d1.max(d2)).powf(1.0 / (tableau.error_order as f64 + 1.0))
         };

@@ -384,3 +384,85 @@ fn the_derivative_at_the_point_reached_is_known_after_success_and_failure() {
         assert_eq!(integrator.derivative(), None);
     }
 }
+
+/// A system at rest has tiny derivatives, where the starting-step heuristic falls back to
+/// its smallest guess: at t = 1.7e9 s that guess (1e-6 s) is 4 ulps, which the step loop
+/// used to refuse as too small. Every method now runs from 1e8, 1.7e9 and -1e6 s as from 0:
+/// at rest it stays there, and a swinging pendulum agrees with the run from 0 to the
+/// accuracy of the error control (internal step ends round with t, so not bitwise).
+#[test]
+fn every_method_runs_at_epoch_like_times_as_at_zero() {
+    // x'' = -sin x.
+    fn pendulum(_t: f64, x: &[f64], dx: &mut [f64]) {
+        dx[0] = x[1];
+        dx[1] = -x[0].sin();
+    }
+    // Communication steps of 0.01 s accumulated from t0: at t = 1.7e9 each is 0.01 only to
+    // within half an ulp (1.2e-7 s), so the run from 0 takes the same steps as a host at t0
+    // does, t_(k+1) - t_k (exact differences).
+    let steps = |t0: f64, h: f64| -> Vec<f64> {
+        let mut t = t0;
+        (0..(2.0 / h) as usize)
+            .map(|_| {
+                let next = t + h;
+                let step = next - t;
+                t = next;
+                step
+            })
+            .collect()
+    };
+    let run = |t0: f64, steps: &[f64], method: Method, start: [f64; 2]| {
+        let mut integrator = Integrator::new(&[1.0, 1.0]);
+        let mut x = start;
+        let mut trajectory = Vec::new();
+        let mut t = t0;
+        for &h in steps {
+            integrator
+                .integrate(settings(method), 1e-8, &mut pendulum, t, h, &mut x)
+                .unwrap_or_else(|failure| panic!("{method:?} from t0 = {t0}: {failure}"));
+            t += h;
+            trajectory.extend(x);
+        }
+        trajectory
+    };
+    for method in Method::ALL {
+        for t0 in [1e8, 1.7e9, -1e6] {
+            // One internal step per communication step: bitwise the run from 0.
+            let short = steps(t0, 0.01);
+            assert!(run(t0, &short, method, [0.0; 2]).iter().all(|&x| x == 0.0));
+            assert_eq!(
+                run(0.0, &short, method, [1.0, 0.0]),
+                run(t0, &short, method, [1.0, 0.0]),
+                "{method:?} from {t0}"
+            );
+            // Several internal steps, whose ends round with t.
+            let long = steps(t0, 0.25);
+            let at_zero = run(0.0, &long, method, [1.0, 0.0]);
+            let shifted = run(t0, &long, method, [1.0, 0.0]);
+            let worst = at_zero
+                .iter()
+                .zip(&shifted)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            // Measured: at most 1e-14 (dopri5 from 1.7e9), against an error control at 1e-8.
+            assert!(
+                worst <= 1e-12,
+                "{method:?} from {t0}: differs by {worst:e} from the run from 0"
+            );
+        }
+    }
+}
+
+/// Without states nothing limits the step: a step of 1.7e308 proposes ten times that for
+/// the next, which must stay finite so that an FMU state can carry it.
+#[test]
+fn the_carried_step_size_stays_finite_after_a_huge_step_without_states() {
+    for method in ADAPTIVE {
+        let mut integrator = Integrator::new(&[]);
+        let mut f = |_t: f64, _x: &[f64], _dx: &mut [f64]| {};
+        integrator
+            .integrate(settings(method), 1e-6, &mut f, 0.0, 1.7e308, &mut [])
+            .unwrap();
+        assert!(integrator.carried().next_step.is_finite(), "{method:?}");
+    }
+}

@@ -286,6 +286,21 @@ impl Model for Quadrotor {
         x[9..].copy_from_slice(&[q.w, q.i, q.j, q.k]);
     }
 
+    /// The attitude quaternion must be one that can be normalised: |q|^2 a normal, finite
+    /// f64 (for q = (0, 0, 0, 0) or (1e-200, 0, 0, 0) it is 0, and q / |q| is NaN).
+    fn check_states(x: &[f64]) -> Result<(), String> {
+        let q = attitude(x);
+        let norm_squared = q.norm_squared();
+        if norm_squared.is_normal() {
+            return Ok(());
+        }
+        Err(format!(
+            "the attitude quaternion (quaternion_w, quaternion_x, quaternion_y, quaternion_z) = ({:e}, {:e}, {:e}, {:e}) \
+             cannot be normalised: |q|^2 = {norm_squared:e} must be a normal, finite number",
+            q.w, q.i, q.j, q.k
+        ))
+    }
+
     /// J must be positive definite (Sylvester's criterion: its leading minors are positive).
     fn check_parameters(p: &[f64]) -> Result<(), String> {
         let j = inertia_matrix(p);
