@@ -61,6 +61,7 @@ class EventInfo(ctypes.Structure):
 HUGE_COUNT = 2**31
 ONE_MIB = 1 << 20
 UNKNOWN_VR = 987_654_321
+EPSILON = 2.0**-52
 HUGE_INPUT = 1e308  # finite, so accepted; it overflows the first stage of any integrator
 
 
@@ -303,7 +304,11 @@ class Calls:
             vrs = [self.rng.choice(self.reals) for _ in range(self.rng.randint(1, 2 * len(self.reals)))]
             out = real_array([math.nan] * len(vrs))
 
-            def after(_status):
+            def after(status):
+                if status != Status.OK:
+                    return
+                if not all(math.isfinite(v) for v in out):
+                    raise Mismatch(f"fmi2GetReal returned fmi2OK with non-finite values {list(out)}")
                 for vr, value in zip(vrs, out):
                     expected = ref.values.get(vr)
                     if expected is not None and value != expected:
@@ -313,7 +318,12 @@ class Calls:
                         if vr in self.states and not math.isfinite(value):
                             raise Mismatch(f"state vr {vr} = {value} after fmi2Discard: the last good state is lost")
 
-            return Call((vr_array(vrs), len(vrs), out), after=after, keep=(out,))
+            # A read whose value would not be finite is fmi2Discard: inputs of 1e308 overflow
+            # derivatives and outputs, and in the error state before initialization the
+            # calculated states may be no number yet (a quaternion of zeros).
+            may_discard = ref.huge_inputs or ref.state == std.ERROR
+            expect = frozenset({Status.OK, Status.DISCARD}) if may_discard else Status.OK
+            return Call((vr_array(vrs), len(vrs), out), expect, after=after, keep=(out,))
 
         kinds = {
             "valid": get,
@@ -759,8 +769,9 @@ class Calls:
         return {
             "valid": valid,
             "valid: communication point off by one ulp": lambda: step_from(math.nextafter(t, math.inf), step),
-            "valid: communication point off by rounding (1e-13 relative)": lambda: step_from(
-                t + 1e-13 * max(abs(t), step), step
+            # A host computing t0 + n h differs from the FMU's t + h by up to 3.5 roundings.
+            "valid: communication point off by rounding (4 roundings of t)": lambda: step_from(
+                t + 4 * EPSILON * max(abs(t), step), step
             ),
             "h = 0": lambda: bad(t, 0.0),
             "h negative": lambda: bad(t, -step),

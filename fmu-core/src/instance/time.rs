@@ -7,7 +7,7 @@
 //!   after the last step (IEEE 754 rounds both the same way): a difference of 0.
 //! - A host that computes `t0 + n h` (fmpy), or converts integer nanoseconds (libcosim),
 //!   differs from `fl(fl(t0 + (n - 1) h) + h)` by at most 3.5 `u`, where `scale` is the
-//!   largest of `|t|`, the point and `|t0|` (the operands of the host's sums).
+//!   largest of `|t|`, the point, `|t0|` and `h` (the operands of the host's sums).
 //! - Against a defined stop time, an accumulating host may have drifted by up to half a
 //!   rounding per step taken: `N/2 + 1` `u` after `N = (stop - start) / h` steps.
 //!
@@ -39,7 +39,7 @@ pub fn check_step(time: f64, start: f64, stop: Option<f64>, point: f64, h: f64) 
             "fmi2DoStep: currentCommunicationPoint = {point} must be finite"
         )));
     }
-    let scale = time.abs().max(point.abs()).max(start.abs());
+    let scale = time.abs().max(point.abs()).max(start.abs()).max(h);
     let tolerance = POINT_ROUNDINGS * rounding(scale);
     if (point - time).abs() > tolerance {
         return Err(FmiError::error(format!(
