@@ -1,4 +1,4 @@
-//! `cargo xtask bench`: accuracy per cost of the solvers inside `fmi2DoStep`. Prints two
+//! `cargo xtask bench`: accuracy per cost of the solvers inside `fmi2DoStep`. Prints three
 //! Markdown tables and asserts nothing:
 //!
 //! 1. per model and tolerance, right-hand-side evaluations, wall time and achieved error for
@@ -6,7 +6,9 @@
 //!    the same equations (`tests/support/bench_solvers.py`);
 //! 2. nanoseconds per `fmi2DoStep` at h = 1 ms for each solver, through each model's C
 //!    entry points linked from its rlib into the bench binary `benches/do_step.rs` (so that
-//!    Python's call overhead is not measured).
+//!    Python's call overhead is not measured);
+//! 3. what the FMU's own floating-point environment costs a step of 1 ms, with the host's
+//!    environment the default one and with its traps enabled, side by side.
 
 use std::process::Command;
 
@@ -29,6 +31,7 @@ pub fn run() -> Result<(), String> {
         "python tests/support/bench_solvers.py",
     )?;
     let mut rows = Vec::new();
+    let mut environment_rows = Vec::new();
     for model in MODELS {
         let output = cargo()
             .args([
@@ -56,6 +59,7 @@ pub fn run() -> Result<(), String> {
                 .filter_map(|line| line.strip_prefix("DO_STEP "))
                 .map(|fields| fields.split_whitespace().collect::<Vec<_>>().join(" | ")),
         );
+        environment_rows.extend(stdout.lines().filter_map(environment_row));
     }
     println!("\nOne fmi2DoStep at h = 1 ms, 10 s from the start values, median of 5 runs (`benches/do_step.rs`):\n");
     println!("| model | solver | tolerance | ns per fmi2DoStep | RHS evaluations per step |");
@@ -63,5 +67,35 @@ pub fn run() -> Result<(), String> {
     for row in rows {
         println!("| {row} |");
     }
+    println!(
+        "\nThe FMU's own floating-point environment (`fmu_core::fenv`), one fmi2DoStep at h = 1 ms with the \
+         default solver, medians of 5 runs (`benches/do_step.rs`):\n"
+    );
+    println!(
+        "| model | ns per step, host's environment the default | ns per step, host's traps enabled | \
+         cost of the switch | ns per save, replace and restore | its share of a step |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|");
+    for row in environment_rows {
+        println!("| {row} |");
+    }
     Ok(())
+}
+
+/// A `FENV model default trapping switch` line as a table row with the ratios.
+fn environment_row(line: &str) -> Option<String> {
+    let fields: Vec<&str> = line.strip_prefix("FENV ")?.split_whitespace().collect();
+    let [model, default, trapping, switch] = fields[..] else {
+        return None;
+    };
+    let (d, t, s): (f64, f64, f64) = (
+        default.parse().ok()?,
+        trapping.parse().ok()?,
+        switch.parse().ok()?,
+    );
+    Some(format!(
+        "{model} | {d:.0} | {t:.0} | {:+.1} % | {s:.1} | {:.2} %",
+        100.0 * (t - d) / d,
+        100.0 * s / d
+    ))
 }

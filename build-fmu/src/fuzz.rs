@@ -1,9 +1,12 @@
-//! `cargo xtask fuzz [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, built on
-//! the stable toolchain with the coverage instrumentation that cargo-fuzz would ask for (the
-//! `sancov-module` LLVM pass and its flags; no sanitizer, which needs nightly), run for a
-//! bounded time each from the corpus kept in `tests/fuzz/corpus/<target>/`. New inputs go to
-//! `target/fuzz/corpus/`, a crashing input to `target/fuzz/artifacts/`; the kept corpus is
-//! only read.
+//! `cargo xtask fuzz [--asan] [--seconds N] [TARGET...]`: the libFuzzer targets of
+//! `tests/fuzz/`, built with the coverage instrumentation that cargo-fuzz would ask for (the
+//! `sancov-module` LLVM pass and its flags), run for a bounded time each from the corpus kept
+//! in `tests/fuzz/corpus/<target>/`. Without `--asan` they are built on the stable toolchain
+//! (no sanitizer); with it on the nightly toolchain with AddressSanitizer
+//! (`-Zsanitizer=address`, as `cargo fuzz build` does), which turns a use after free, a
+//! double free or an out-of-bounds read into a crash. New inputs go to
+//! `target/fuzz[-asan]/corpus/`, a crashing input to `target/fuzz[-asan]/artifacts/`; the
+//! kept corpus is only read.
 
 use std::path::Path;
 use std::process::Command;
@@ -28,11 +31,41 @@ const INSTRUMENTATION: &[&str] = &[
 
 pub const DEFAULT_SECONDS: u32 = 10;
 
+/// The toolchain that builds AddressSanitizer binaries.
+const NIGHTLY: &str = "nightly";
+
 /// What one bounded run tried.
 pub struct Report {
     pub target: &'static str,
     pub runs: u64,
     pub seconds: u64,
+    /// Built with AddressSanitizer.
+    pub asan: bool,
+}
+
+/// How the targets are built: the stable toolchain, or nightly with AddressSanitizer.
+#[derive(Clone, Copy, PartialEq)]
+pub enum Build {
+    Stable,
+    AddressSanitizer,
+}
+
+impl Build {
+    fn directory(self) -> std::path::PathBuf {
+        match self {
+            Build::Stable => target_dir().join("fuzz"),
+            Build::AddressSanitizer => target_dir().join("fuzz-asan"),
+        }
+    }
+}
+
+/// Whether rustup has the nightly toolchain (the one that can build with AddressSanitizer).
+pub fn nightly_available() -> bool {
+    Command::new("rustup")
+        .args(["run", NIGHTLY, "rustc", "--version"])
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .output()
+        .is_ok_and(|out| out.status.success())
 }
 
 fn host_triple() -> Result<String, String> {
@@ -56,13 +89,31 @@ fn parse_done(log: &str) -> Option<(u64, u64)> {
     Some((runs, seconds))
 }
 
-fn build(triple: &str) -> Result<(), String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+fn build(triple: &str, kind: Build) -> Result<(), String> {
+    let mut command = match kind {
+        Build::Stable => {
+            Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string()))
+        }
+        Build::AddressSanitizer => {
+            let mut rustup = Command::new("rustup");
+            // The toolchain cargo runs xtask with would otherwise win over `run nightly`.
+            rustup
+                .args(["run", NIGHTLY, "cargo"])
+                .env_remove("RUSTUP_TOOLCHAIN")
+                .env_remove("RUSTC")
+                .env_remove("CARGO");
+            rustup
+        }
+    };
+    let mut flags = INSTRUMENTATION.join(" ");
+    if kind == Build::AddressSanitizer {
+        flags.push_str(" -Zsanitizer=address");
+    }
     crate::test_runner::run_command(
-        Command::new(cargo)
+        command
             .current_dir(workspace_root().join("tests/fuzz"))
-            .env("RUSTFLAGS", INSTRUMENTATION.join(" "))
-            .env("CARGO_TARGET_DIR", target_dir().join("fuzz"))
+            .env("RUSTFLAGS", flags)
+            .env("CARGO_TARGET_DIR", kind.directory())
             .args([
                 "build",
                 "--release",
@@ -75,9 +126,14 @@ fn build(triple: &str) -> Result<(), String> {
     )
 }
 
-fn run_target(binary: &Path, target: &'static str, seconds: u32) -> Result<Report, String> {
-    let scratch = target_dir().join("fuzz/corpus").join(target);
-    let artifacts = target_dir().join("fuzz/artifacts").join(target);
+fn run_target(
+    binary: &Path,
+    target: &'static str,
+    seconds: u32,
+    kind: Build,
+) -> Result<Report, String> {
+    let scratch = kind.directory().join("corpus").join(target);
+    let artifacts = kind.directory().join("artifacts").join(target);
     for dir in [&scratch, &artifacts] {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
@@ -106,15 +162,25 @@ fn run_target(binary: &Path, target: &'static str, seconds: u32) -> Result<Repor
         target,
         runs,
         seconds,
+        asan: kind == Build::AddressSanitizer,
     })
 }
 
 pub fn run(args: &[String]) -> Result<Vec<Report>, String> {
     let mut seconds = DEFAULT_SECONDS;
+    let mut kind = Build::Stable;
     let mut selected: Vec<&'static str> = Vec::new();
     let mut it = args.iter();
     while let Some(arg) = it.next() {
         match arg.as_str() {
+            "--asan" => {
+                if !nightly_available() {
+                    return Err(format!(
+                        "--asan needs the {NIGHTLY} toolchain (rustup toolchain install {NIGHTLY})"
+                    ));
+                }
+                kind = Build::AddressSanitizer
+            }
             "--seconds" => {
                 seconds = it
                     .next()
@@ -132,14 +198,21 @@ pub fn run(args: &[String]) -> Result<Vec<Report>, String> {
         selected = TARGETS.to_vec();
     }
     let triple = host_triple()?;
-    build(&triple)?;
-    let binaries = target_dir().join("fuzz").join(&triple).join("release");
+    build(&triple, kind)?;
+    let binaries = kind.directory().join(&triple).join("release");
     let mut reports = Vec::new();
     for target in selected {
-        let report = run_target(&binaries.join(target), target, seconds)?;
+        let report = run_target(&binaries.join(target), target, seconds, kind)?;
         println!(
-            "fuzz {}: {} inputs in {} s, no crash",
-            report.target, report.runs, report.seconds
+            "fuzz {}{}: {} inputs in {} s, no crash",
+            report.target,
+            if report.asan {
+                " (AddressSanitizer)"
+            } else {
+                ""
+            },
+            report.runs,
+            report.seconds
         );
         reports.push(report);
     }
@@ -152,10 +225,13 @@ pub fn figures_line(reports: &[Report]) -> String {
         .iter()
         .map(|r| format!("{} {} inputs in {} s", r.target, r.runs, r.seconds))
         .collect();
-    format!(
-        "Fuzzing (libFuzzer on the stable toolchain, `cargo xtask fuzz`): {}; no crash.\n",
-        runs.join(", ")
-    )
+    let how = match reports.first() {
+        Some(r) if r.asan => {
+            "libFuzzer with AddressSanitizer on the nightly toolchain, `cargo xtask fuzz --asan`"
+        }
+        _ => "libFuzzer on the stable toolchain, `cargo xtask fuzz`",
+    };
+    format!("Fuzzing ({how}): {}; no crash.\n", runs.join(", "))
 }
 
 #[cfg(test)]

@@ -6,7 +6,8 @@
 //!   intended interface change (a test fails while they differ from what a build generates).
 //! - `package-systems [--system NAME] [--out DIR]`: the FMUs of each closed loop, then its
 //!   SSP archive and OSP folder (`target/ssp/`).
-//! - `fuzz [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, a bounded run each.
+//! - `fuzz [--asan] [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, a bounded run
+//!   each (`--asan`: under AddressSanitizer, on the nightly toolchain).
 //! - `test`: every test of the project: the crates' unit tests, then the packaged FMUs and
 //!   systems through third-party hosts in a Python virtual environment it creates itself,
 //!   then a bounded fuzzing run.
@@ -33,8 +34,9 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
   package-systems [--system NAME] [--out DIR]  the closed loops' FMUs, then target/ssp/<System>.ssp and\n\
                                             target/ssp/<System>/OspSystemStructure.xml\n\
   update-model-descriptions                 rewrite modelDescription/*.xml from the declarations\n\
-  fuzz [--seconds N] [TARGET...]            run the fuzz targets of fuzz/ for N s each (default 10)\n\
-  test                                      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos)\n\
+  fuzz [--asan] [--seconds N] [TARGET...]   run the fuzz targets of fuzz/ for N s each (default 10);\n\
+                                            --asan: under AddressSanitizer (nightly toolchain)\n\
+  test                                      run every test (unit tests, then the FMUs and systems through fmpy, libcosim, Ecos, then fuzzing)\n\
   bench                                     solver accuracy per cost against scipy, and ns per fmi2DoStep\n\
   plot [SYSTEM ...]                         run the closed loops in libcosim, write docs/img/<System>.png";
 

@@ -93,11 +93,21 @@ pub fn run(pytest_args: &[String]) -> Result<(), String> {
             .args(pytest_args),
         "pytest tests",
     )?;
-    // A bounded fuzzing run of every target; its figures join those pytest wrote.
+    // A bounded fuzzing run of every target, and one under AddressSanitizer where the
+    // nightly toolchain is installed; their figures join those pytest wrote.
     let reports = crate::fuzz::run(&[])?;
     let figures = target_dir().join("robustness-figures.md");
     let mut text = std::fs::read_to_string(&figures).unwrap_or_default();
     text.push_str(&crate::fuzz::figures_line(&reports));
+    if crate::fuzz::nightly_available() {
+        let reports = crate::fuzz::run(&["--asan".to_string()])?;
+        text.push_str(&crate::fuzz::figures_line(&reports));
+    } else {
+        println!(
+            "SKIPPED fuzzing under AddressSanitizer: no nightly toolchain \
+             (rustup toolchain install nightly); the stable fuzzing run above has no sanitizer"
+        );
+    }
     std::fs::write(&figures, text).map_err(|e| format!("{}: {e}", figures.display()))?;
     println!("robustness figures of this run: {}", figures.display());
     Ok(())

@@ -9,13 +9,25 @@ packaged FMU's library with dlopen as a simulator does.
   trajectory is bitwise the one the same instance gives alone on one thread.
 - One instance instantiated on one thread, stepped on a second, freed on a third.
 - fmi2DoStep allocates nothing (malloc, calloc and realloc counted by the host).
+- The 8-thread run under valgrind's helgrind: no data race, no lock-order violation.
+- FMU states a host never frees go with fmi2FreeInstance (FMI 2.0 §2.1.6: the instance's
+  resources are freed with it): 10 000 cycles of three unfreed states each grow the
+  resident set by less than 1 MiB, and memcheck finds no definitely lost block.
+- With floating-point traps enabled by the host (feenableexcept), an overflowing step
+  (inputs of 1e308) returns fmi2Discard instead of killing the host with SIGFPE, and the
+  host's traps are enabled again when the call returns.
+- 10^7 steps of 1 ms of the unforced DoubleInvertedPendulum with the time accumulated by
+  the host (t += h): fmi2LastSuccessfulTime is the host's time bitwise, and the energy stays
+  within the bound of the 10 s test (tests/physics/test_lagrangian_theory.py).
 """
 
 from __future__ import annotations
 
+import functools
 import os
 import shutil
 import subprocess
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -41,14 +53,19 @@ def fmi_headers() -> Path:
 def compile_host(out: Path, *extra: str) -> Path:
     compiler = os.environ.get("CC", "cc")
     command = [compiler, "-O2", "-g", "-std=c11", "-Wall", "-Wextra", "-Werror", "-pthread", *extra,
-               f"-I{fmi_headers()}", str(HOST_SOURCE), "-ldl", "-o", str(out)]
+               f"-I{fmi_headers()}", str(HOST_SOURCE), "-ldl", "-lm", "-o", str(out)]
     subprocess.run(command, check=True, capture_output=True, text=True)
     return out
 
 
+@functools.cache
+def host_binary() -> Path:
+    return compile_host(Path(tempfile.mkdtemp(prefix="c_host-")) / "stress_host")
+
+
 @pytest.fixture(scope="module")
-def host(tmp_path_factory) -> Path:
-    return compile_host(tmp_path_factory.mktemp("c_host") / "stress_host")
+def host() -> Path:
+    return host_binary()
 
 
 @pytest.fixture(scope="module")
@@ -128,3 +145,60 @@ def test_do_step_allocates_no_heap_memory(counting_host, model):
     assert int(report["allocations_in_instantiate"][0]) > 0, "the counting wrappers are not reached"
     assert report["allocations_in_do_step"] == ["0"]
     FIGURES.measure(model, "heap allocations in 1 000 fmi2DoStep", report["allocations_in_do_step"][0])
+
+
+def test_8_threads_under_helgrind_show_no_data_race():
+    """Once in the suite (helgrind is slow): the pendulum, whose threads each have their own input."""
+    model = "DoubleInvertedPendulum"
+    if model not in MODELS:
+        pytest.skip(f"{model} is not among the packaged models")
+    if shutil.which("valgrind") is None:
+        pytest.fail("valgrind is not installed (Debian: apt-get install valgrind)", pytrace=False)
+    command = ["valgrind", "--tool=helgrind", "--error-exitcode=99", str(host_binary()), *arguments(model),
+               "threads", str(THREADS), "50", step_size(model), first_input(model)]
+    assert run(command, timeout=600)["mismatches"] == ["0"]
+    FIGURES.measure(model, "8 threads under helgrind", "0 races, 0 lock-order errors")
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_fmu_states_the_host_never_frees_go_with_the_instance(host, model):
+    report = run([str(host), *arguments(model), "unfreed", str(CYCLES), "10", step_size(model)])
+    warm, end = map(int, report["rss_kib"])
+    FIGURES.measure(model, "unfreed FMU states, 10 000 cycles", f"RSS +{end - warm} KiB")
+    assert end - warm < RSS_LIMIT_KIB, f"resident set grew from {warm} KiB to {end} KiB"
+    run(valgrind(str(host), *arguments(model), "unfreed", "20", "10", step_size(model)), timeout=600)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_an_overflowing_step_under_the_hosts_floating_point_traps_is_discarded_not_sigfpe(host, model):
+    report = run([str(host), *arguments(model), "traps", step_size(model), first_input(model)])
+    status = int(report["do_step_status"][0])
+    # A model without states may saturate (fmi2OK) where one with states overflows.
+    allowed = {0, 2} if not load(model)[0].states else {2}
+    assert status in allowed, f"fmi2DoStep returned {status}"
+    assert report["traps_after_call"] == ["same"], "the host's floating-point environment was not restored"
+    FIGURES.measure(model, "overflow under the host's FP traps", "fmi2Discard, no SIGFPE, traps restored"
+                    if status == 2 else "fmi2OK (saturates), no SIGFPE, traps restored")
+
+
+LONG_RUN_STEPS = 10_000_000
+ENERGY_CONSTANT_RTOL = 1e-8  # the bound of tests/physics/test_lagrangian_theory.py over 10 s
+
+
+def test_ten_million_steps_of_1_ms_end_at_the_hosts_time_with_the_energy_bounded(host):
+    model = "DoubleInvertedPendulum"
+    if model not in MODELS:
+        pytest.skip(f"{model} is not among the packaged models")
+    info = load(model)[0]
+    t_vr, u_vr, e_vr = (str(info.by_name(n).value_reference) for n in ("kinetic_energy", "potential_energy", "energy"))
+    report = run([str(host), *arguments(model), "longrun", str(LONG_RUN_STEPS), "0.001", t_vr, u_vr, e_vr,
+                  first_input(model)], timeout=900)
+    host_time, fmu_time = (float.fromhex(v) for v in report["times"])
+    assert fmu_time == host_time, f"fmi2LastSuccessfulTime {fmu_time!r}, the host's time {host_time!r}"
+    assert abs(host_time - 1e4) < 1e-3, host_time
+    e0, drift, max_kinetic, max_potential = map(float, report["energy"])
+    scale = max(abs(e0), max_kinetic + max_potential)
+    assert max_kinetic > 0.5, "the run is trivial: no energy changed form"
+    FIGURES.measure(model, "10^7 steps of 1 ms", f"ends at the host's t = {host_time!r}, "
+                    f"energy drift {drift / scale:.1e} of scale")
+    assert drift / scale <= ENERGY_CONSTANT_RTOL, f"relative energy drift {drift / scale:.2e} over 10^4 s"

@@ -21,6 +21,10 @@ class Figures:
         "valgrind memcheck",
         "8 threads stepping at once",
         "heap allocations in 1 000 fmi2DoStep",
+        "unfreed FMU states, 10 000 cycles",
+        "overflow under the host's FP traps",
+        "8 threads under helgrind",
+        "10^7 steps of 1 ms",
     )
 
     def __init__(self):

@@ -318,11 +318,7 @@ class Calls:
                         if vr in self.states and not math.isfinite(value):
                             raise Mismatch(f"state vr {vr} = {value} after fmi2Discard: the last good state is lost")
 
-            # A read whose value would not be finite is fmi2Discard: inputs of 1e308 overflow
-            # derivatives and outputs, and in the error state before initialization the
-            # calculated states may be no number yet (a quaternion of zeros).
-            may_discard = ref.huge_inputs or ref.state == std.ERROR
-            expect = frozenset({Status.OK, Status.DISCARD}) if may_discard else Status.OK
+            expect = frozenset({Status.OK, Status.DISCARD}) if self._may_discard_reads(ref) else Status.OK
             return Call((vr_array(vrs), len(vrs), out), expect, after=after, keep=(out,))
 
         kinds = {
@@ -596,7 +592,7 @@ class Calls:
         seed = real_array([1.0] * len(knowns))
         out = real_array([0.0] * len(unknowns))
         args = (vr_array(unknowns), len(unknowns), vr_array(knowns), len(knowns), seed, out)
-        return {"valid": lambda: self.optional("fmi2GetDirectionalDerivative", args, keep=(seed, out))}
+        return {"valid": lambda: self._finite_read("fmi2GetDirectionalDerivative", args, out, ref, keep=(seed, out))}
 
     # ----- Model Exchange functions (on a Co-Simulation instance: not part of it) -------
 
@@ -731,7 +727,29 @@ class Calls:
         orders = int_array([1] * len(vrs))
         values = real_array([0.0] * len(vrs))
         args = (vr_array(vrs), len(vrs), orders, values)
-        return {"valid": lambda: self.optional("fmi2GetRealOutputDerivatives", args)}
+
+        return {"valid": lambda: self._finite_read("fmi2GetRealOutputDerivatives", args, values, ref, keep=(values,))}
+
+    def _finite_read(self, function: str, args, out, ref, keep) -> Call:
+        """A valid call of an optional function that reads Reals into `out`: fmi2OK with finite
+        values, or fmi2Discard where values may not be finite."""
+        call = self.optional(function, args, keep=keep)
+        if call.expect == Status.OK and self._may_discard_reads(ref):
+            call.expect = frozenset({Status.OK, Status.DISCARD})
+
+        def after(status):
+            if status == Status.OK and not all(math.isfinite(v) for v in out):
+                raise Mismatch(f"{function} returned fmi2OK with non-finite values {list(out)}")
+
+        call.after = after
+        return call
+
+    @staticmethod
+    def _may_discard_reads(ref) -> bool:
+        """A read whose value would not be finite is fmi2Discard: inputs of 1e308 overflow
+        derivatives and outputs, and in the error state before initialization the calculated
+        states may be no number yet (a quaternion of zeros)."""
+        return ref.huge_inputs or ref.state == std.ERROR
 
     def _DoStep(self, ref):
         step = self.info.step_size

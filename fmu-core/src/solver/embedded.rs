@@ -10,6 +10,8 @@
 //!   rejection within the same step (the controller of SciPy's `solve_ivp`).
 //! - The last step lands exactly on the end time; a step up to 1% longer than proposed is
 //!   taken rather than leaving a sliver (as `dopri5.f` does).
+//! - Steps are measured in the time since the start of the call, so that they do not depend
+//!   on the magnitude of t: a run from t0 = 1.7e9 s takes the steps of a run from 0.
 
 use super::{all_finite, Carried, Rhs, SolverFailure, Statistics, MAX_INTERNAL_STEPS};
 
@@ -42,9 +44,6 @@ pub enum ErrorEstimate {
 const SAFETY: f64 = 0.9;
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
-/// The least first step the starting-step heuristic proposes, in roundings of t
-/// (`f64::EPSILON |t|`): 2^8, so that time resolves the first steps to 0.4 %.
-const MIN_GUESS_ROUNDINGS: f64 = 256.0;
 /// The most stages of any tableau here (DOP853).
 const MAX_STAGES: usize = 12;
 
@@ -92,26 +91,30 @@ impl EmbeddedRk {
     ) -> Result<(), SolverFailure> {
         let n = x.len();
         self.k[..n].copy_from_slice(derivative);
-        let t_end = t0 + h;
+        // Steps are taken in the time since t0, `s`, from 0 to the span the host's time
+        // really advances by, so that they are the same at t0 = 1.7e9 s as at 0 (at t, a
+        // step would resolve only to the spacing of f64 there, 2.4e-7 s at 1.7e9 s).
+        let span = (t0 + h) - t0;
         let mut proposed = if carried.next_step > 0.0 {
             carried.next_step
         } else {
-            self.initial_step(tableau, rtol, f, t0, t_end - t0, x, statistics)
+            self.initial_step(tableau, rtol, f, t0, span, x, statistics)
         };
         let exponent = -1.0 / (tableau.error_order as f64 + 1.0);
         let stages = tableau.b.len();
-        let mut t = t0;
+        let mut s = 0.0;
         let mut attempts = 0u64;
         let mut rejected = false;
         let mut last_trial_non_finite = false;
         let result = loop {
-            let remaining = t_end - t;
+            let t = t0 + s;
+            let remaining = span - s;
             let last = proposed * 1.01 >= remaining;
             let step = if last { remaining } else { proposed };
-            // A step shortened to land on t_end may be tiny; one cut down by the error
-            // control must still advance time (steps are measured as `t_next - t`, so a
-            // step of a few ulps of t is exact, only coarse).
-            if !last && t + step <= t {
+            // A step shortened to land on the end may be tiny; one cut down by the error
+            // control may not be smaller than time since t0 can resolve (Hairer's dopri5.f:
+            // 0.1 |h| <= |x| uround).
+            if !last && step < 16.0 * f64::EPSILON * s.max(span) {
                 break Err(if last_trial_non_finite {
                     SolverFailure::NonFinite { time: t }
                 } else {
@@ -122,8 +125,10 @@ impl EmbeddedRk {
             if attempts > MAX_INTERNAL_STEPS {
                 break Err(SolverFailure::TooManySteps { time: t });
             }
-            let t_next = if last { t_end } else { t + step };
-            match self.trial(tableau, rtol, f, t, t_next, x, statistics) {
+            let s_next = if last { span } else { s + step };
+            // The end of the last step is the host's t0 + h exactly.
+            let t_next = if last { t0 + h } else { t0 + s_next };
+            match self.trial(tableau, rtol, f, (t, t_next), s_next - s, x, statistics) {
                 Some(error) if error <= 1.0 => {
                     x.copy_from_slice(&self.next);
                     // First same as last: the end derivative starts the next step.
@@ -152,7 +157,7 @@ impl EmbeddedRk {
                         .min(f64::MAX);
                         break Ok(());
                     }
-                    t = t_next;
+                    s = s_next;
                     proposed = next_proposal;
                     rejected = false;
                     last_trial_non_finite = false;
@@ -173,22 +178,21 @@ impl EmbeddedRk {
         result
     }
 
-    /// One step from `(t, x)` to `t_next` into `self.next`, with the stage derivatives in
-    /// `self.k` (row 0 given). Returns the error norm, or `None` when a stage or the new
-    /// state is not finite.
+    /// One step from `(t, x)` by `dt`, ending at time `t_next`, into `self.next`, with the
+    /// stage derivatives in `self.k` (row 0 given). Returns the error norm, or `None` when a
+    /// stage or the new state is not finite.
     #[allow(clippy::too_many_arguments)]
     fn trial(
         &mut self,
         tableau: &Tableau,
         rtol: f64,
         f: &mut impl Rhs,
-        t: f64,
-        t_next: f64,
+        (t, t_next): (f64, f64),
+        dt: f64,
         x: &[f64],
         statistics: &mut Statistics,
     ) -> Option<f64> {
         let n = x.len();
-        let dt = t_next - t;
         let stages = tableau.b.len();
         let EmbeddedRk {
             nominals,
@@ -280,11 +284,10 @@ impl EmbeddedRk {
         let f1 = &mut rest[..n];
         let d0 = scaled_rms(x.iter().copied(), scale);
         let d1 = scaled_rms(f0.iter().copied(), scale);
-        // Hairer's fallback of 1e-6 s, but never fewer than MIN_GUESS_ROUNDINGS roundings of
-        // t: at t = 1.7e9 s, 1e-6 s is 4 ulps, a step time can barely resolve.
-        let at_least = MIN_GUESS_ROUNDINGS * f64::EPSILON * t0.abs().max((t0 + h).abs());
+        // Hairer's fallback of 1e-6 s: a step in the time since t0, which resolves it at
+        // every t0 (at t = 1.7e9 s itself it would be 4 ulps).
         let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6f64.max(at_least)
+            1e-6
         } else {
             0.01 * d0 / d1
         }
@@ -296,7 +299,7 @@ impl EmbeddedRk {
         f(t0 + h0, stage, f1);
         let d2 = scaled_rms(f1.iter().zip(f0.iter()).map(|(a, b)| a - b), scale) / h0;
         let h1 = if d1.max(d2) <= 1e-15 {
-            (h0 * 1e-3).max(1e-6).max(at_least)
+            (h0 * 1e-3).max(1e-6)
         } else {
             (0.01 / d1.max(d2)).powf(1.0 / (tableau.error_order as f64 + 1.0))
         };

@@ -40,12 +40,15 @@ impl Rk4 {
         derivative: &mut [f64],
         statistics: &mut Statistics,
     ) -> Result<(), SolverFailure> {
-        let steps = (h / max_step).ceil().max(1.0);
+        // The span the host's time really advances by (at t0 = 1.7e9 s, h = 0.01 s rounds
+        // to a multiple of 2.4e-7 s): the state moves by the time the instance reports.
+        let span = (t0 + h) - t0;
+        let steps = (span / max_step).ceil().max(1.0);
         if steps > MAX_INTERNAL_STEPS as f64 {
             return Err(SolverFailure::TooManySteps { time: t0 });
         }
         let steps = steps as u64;
-        let dt = h / steps as f64;
+        let dt = span / steps as f64;
         let Rk4 {
             k2,
             k3,

@@ -388,8 +388,8 @@ fn the_derivative_at_the_point_reached_is_known_after_success_and_failure() {
 /// A system at rest has tiny derivatives, where the starting-step heuristic falls back to
 /// its smallest guess: at t = 1.7e9 s that guess (1e-6 s) is 4 ulps, which the step loop
 /// used to refuse as too small. Every method now runs from 1e8, 1.7e9 and -1e6 s as from 0:
-/// at rest it stays there, and a swinging pendulum agrees with the run from 0 to the
-/// accuracy of the error control (internal step ends round with t, so not bitwise).
+/// at rest it stays there, and a swinging pendulum follows bitwise the trajectory of the run
+/// from 0 over the same steps (internal steps are measured from the start of each call).
 #[test]
 fn every_method_runs_at_epoch_like_times_as_at_zero() {
     // x'' = -sin x.
@@ -427,28 +427,15 @@ fn every_method_runs_at_epoch_like_times_as_at_zero() {
     };
     for method in Method::ALL {
         for t0 in [1e8, 1.7e9, -1e6] {
-            // One internal step per communication step: bitwise the run from 0.
-            let short = steps(t0, 0.01);
-            assert!(run(t0, &short, method, [0.0; 2]).iter().all(|&x| x == 0.0));
-            assert_eq!(
-                run(0.0, &short, method, [1.0, 0.0]),
-                run(t0, &short, method, [1.0, 0.0]),
-                "{method:?} from {t0}"
-            );
-            // Several internal steps, whose ends round with t.
-            let long = steps(t0, 0.25);
-            let at_zero = run(0.0, &long, method, [1.0, 0.0]);
-            let shifted = run(t0, &long, method, [1.0, 0.0]);
-            let worst = at_zero
-                .iter()
-                .zip(&shifted)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
-            // Measured: at most 1e-14 (dopri5 from 1.7e9), against an error control at 1e-8.
-            assert!(
-                worst <= 1e-12,
-                "{method:?} from {t0}: differs by {worst:e} from the run from 0"
-            );
+            for h in [0.01, 0.25] {
+                let steps = steps(t0, h);
+                assert!(run(t0, &steps, method, [0.0; 2]).iter().all(|&x| x == 0.0));
+                assert_eq!(
+                    run(0.0, &steps, method, [1.0, 0.0]),
+                    run(t0, &steps, method, [1.0, 0.0]),
+                    "{method:?} from {t0} in steps of {h}"
+                );
+            }
         }
     }
 }

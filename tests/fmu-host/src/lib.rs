@@ -148,6 +148,7 @@ macro_rules! do_step_bench {
     ($model:ty) => {
         fn main() {
             $crate::print_do_step_timings::<$model>($crate::linked_fmi2!());
+            $crate::print_environment_cost::<$model>($crate::linked_fmi2!());
         }
     };
 }
@@ -489,6 +490,71 @@ pub fn print_do_step_timings<M: Model>(api: Fmi2) {
         );
     }
 }
+
+/// What the FMU's own floating-point environment costs (`fmu_core::fenv`), as the line
+/// `FENV model ns_per_step_default ns_per_step_trapping ns_per_switch`: one `fmi2DoStep`
+/// at h = 1 ms (default solver) with the host's environment the default one (the FMU only
+/// reads it) and with the host's overflow, invalid and division-by-zero traps enabled (the
+/// FMU saves, replaces and restores it), medians of 5 runs of 10 s simulated, and the save,
+/// replace and restore alone.
+#[cfg(target_arch = "x86_64")]
+pub fn print_environment_cost<M: Model>(api: Fmi2) {
+    const H: f64 = 1e-3;
+    const STEPS: usize = 10_000;
+    const REPEATS: usize = 5;
+    // MXCSR with overflow, invalid and division by zero unmasked (a host's feenableexcept).
+    const TRAPPING: u32 = 0x1f80 & !((1 << 7) | (1 << 9) | (1 << 10));
+    const DEFAULT: u32 = 0x1f80;
+    let set_mxcsr = |value: u32| unsafe {
+        std::arch::asm!("ldmxcsr [{}]", in(reg) &value, options(nostack, preserves_flags, readonly));
+    };
+    let median = |mut times: Vec<f64>| {
+        times.sort_by(f64::total_cmp);
+        times[times.len() / 2]
+    };
+    let mut per_step = [0.0; 2];
+    for (slot, mxcsr) in per_step.iter_mut().zip([DEFAULT, TRAPPING]) {
+        let mut times = Vec::new();
+        for _ in 0..REPEATS {
+            let slave = initialized::<M>(
+                api,
+                Method::DEFAULT,
+                M::DECLARATION.default_experiment.tolerance,
+            );
+            set_mxcsr(mxcsr);
+            let start = Instant::now();
+            for k in 0..STEPS {
+                let status = slave.do_step(k as f64 * H, H);
+                if status != OK {
+                    set_mxcsr(DEFAULT);
+                    panic!("{:?}", slave.take_log());
+                }
+            }
+            let elapsed = start.elapsed().as_nanos() as f64 / STEPS as f64;
+            set_mxcsr(DEFAULT);
+            times.push(elapsed);
+        }
+        *slot = median(times);
+    }
+    const SWITCHES: usize = 1_000_000;
+    set_mxcsr(TRAPPING);
+    let start = Instant::now();
+    for _ in 0..SWITCHES {
+        std::hint::black_box(fmu_core::fenv::FmuEnvironment::enter());
+    }
+    let switch = start.elapsed().as_nanos() as f64 / SWITCHES as f64;
+    set_mxcsr(DEFAULT);
+    println!(
+        "FENV {} {:.0} {:.0} {switch:.1}",
+        M::DECLARATION.name,
+        per_step[0],
+        per_step[1]
+    );
+}
+
+/// Elsewhere the FMU does not switch environments (`fmu_core::fenv`): nothing to measure.
+#[cfg(not(target_arch = "x86_64"))]
+pub fn print_environment_cost<M: Model>(_api: Fmi2) {}
 
 /// The count in "... 1234 right-hand-side evaluations ..." of the terminate log line.
 pub fn evaluations_in(message: &str) -> Option<u64> {

@@ -19,12 +19,28 @@
  *       counts calls of malloc, calloc and realloc while STEPS fmi2DoStep run (built with
  *       -DCOUNT_ALLOCATIONS -rdynamic, so that the library's calls reach these wrappers;
  *       "allocations_in_do_step K").
+ *   stress_host LIB GUID VRS longrun STEPS H T_VR U_VR E_VR INPUT_VR
+ *       one instance stepped STEPS times by H with the time accumulated by the host
+ *       (t += h), the input INPUT_VR (or -) held at 0; every 100 steps the kinetic, potential
+ *       and total energy (value references T_VR, U_VR, E_VR) are read. Prints the host's
+ *       time and fmi2LastSuccessfulTime as exact hex floats ("times HOST FMU") and
+ *       "energy E0 MAX_DRIFT MAX_T MAX_ABS_U".
+ *   stress_host LIB GUID VRS traps H INPUT_VR
+ *       with floating-point traps enabled by the host (feenableexcept: overflow, invalid,
+ *       division by zero), an input of 1e308 and one fmi2DoStep (it overflows: fmi2Discard,
+ *       not SIGFPE); prints "do_step_status S" and whether the host's traps are still
+ *       enabled afterwards ("traps_after_call same|changed").
+ *   stress_host LIB GUID VRS unfreed N STEPS H
+ *       N cycles of instantiate / initialize / steps / three FMU states taken (one
+ *       deserialized) and never freed / free instance; prints "rss_kib WARM END".
  *
  * VRS is a comma-separated list of the Real value references to read after each step.
  * The FMI types come from the standard's headers (fmpy ships them; -I that folder).
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
+#include <fenv.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdatomic.h>
@@ -76,6 +92,7 @@ static struct {
     fmi2SerializedFMUstateSizeTYPE *serialized_fmu_state_size;
     fmi2SerializeFMUstateTYPE *serialize_fmu_state;
     fmi2DeSerializeFMUstateTYPE *deserialize_fmu_state;
+    fmi2GetRealStatusTYPE *get_real_status;
 } fmi;
 
 static const char *guid;
@@ -312,6 +329,85 @@ static int noalloc(int steps, double h) {
 #endif
 }
 
+/* An initialized instance with its input (if any) at `input`. */
+static fmi2Component initialized_with_input(long input_vr, double input) {
+    fmi2Component c = fmi.instantiate("long", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
+    if (!c) die("fmi2Instantiate returned NULL");
+    check(fmi.setup_experiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
+    check(fmi.enter_initialization_mode(c), "fmi2EnterInitializationMode");
+    check(fmi.exit_initialization_mode(c), "fmi2ExitInitializationMode");
+    if (input_vr >= 0) {
+        fmi2ValueReference vr = (fmi2ValueReference)input_vr;
+        check(fmi.set_real(c, &vr, 1, &input), "fmi2SetReal");
+    }
+    return c;
+}
+
+static int longrun(long steps, double h, fmi2ValueReference energy_vrs[3], long input_vr) {
+    fmi2Component c = initialized_with_input(input_vr, 0.0);
+    fmi2Real e[3];
+    check(fmi.get_real(c, energy_vrs, 3, e), "fmi2GetReal");
+    double e0 = e[2], drift = 0.0, max_t = e[0], max_u = fabs(e[1]);
+    double t = 0.0;
+    for (long i = 1; i <= steps; i++) {
+        check(fmi.do_step(c, t, h, fmi2True), "fmi2DoStep");
+        t += h;
+        if (i % 100 == 0 || i == steps) {
+            check(fmi.get_real(c, energy_vrs, 3, e), "fmi2GetReal");
+            if (fabs(e[2] - e0) > drift) drift = fabs(e[2] - e0);
+            if (e[0] > max_t) max_t = e[0];
+            if (fabs(e[1]) > max_u) max_u = fabs(e[1]);
+        }
+    }
+    fmi2Real last = NAN;
+    check(fmi.get_real_status(c, fmi2LastSuccessfulTime, &last), "fmi2GetRealStatus");
+    printf("times %a %a\n", t, last);
+    printf("energy %.17g %.17g %.17g %.17g\n", e0, drift, max_t, max_u);
+    check(fmi.terminate(c), "fmi2Terminate");
+    fmi.free_instance(c);
+    return 0;
+}
+
+static int traps(double h, long input_vr) {
+    const int enabled = FE_OVERFLOW | FE_INVALID | FE_DIVBYZERO;
+    fmi2Component c = initialized_with_input(-1, 0.0);
+    fmi2ValueReference vr = (fmi2ValueReference)input_vr;
+    fmi2Real huge = 1e308;
+    if (input_vr >= 0) check(fmi.set_real(c, &vr, 1, &huge), "fmi2SetReal");
+    if (feenableexcept(enabled) == -1) die("feenableexcept");
+    fmi2Status status = fmi.do_step(c, 0.0, h, fmi2True);
+    int after = fegetexcept();
+    fedisableexcept(enabled);
+    printf("do_step_status %d\ntraps_after_call %s\n", status, after == enabled ? "same" : "changed");
+    fmi.free_instance(c);
+    return 0;
+}
+
+static int unfreed(long n, int steps, double h) {
+    long warm = n / 10 > 100 ? n / 10 : (n > 1 ? n / 2 : 1);
+    long rss_warm = 0;
+    for (long i = 0; i < n; i++) {
+        struct run r = {0, steps, h, -1, NULL, 0.0, 0};
+        run_instantiate(&r);
+        run_steps(&r);
+        fmi2FMUstate first = NULL, second = NULL, copy = NULL;
+        size_t size = 0;
+        check(fmi.get_fmu_state(r.c, &first), "fmi2GetFMUstate");
+        check(fmi.get_fmu_state(r.c, &second), "fmi2GetFMUstate");
+        check(fmi.serialized_fmu_state_size(r.c, second, &size), "fmi2SerializedFMUstateSize");
+        fmi2Byte *bytes = malloc(size + 64);
+        if (!bytes) die("malloc");
+        /* A larger buffer than the state is fine. */
+        check(fmi.serialize_fmu_state(r.c, second, bytes, size + 64), "fmi2SerializeFMUstate");
+        check(fmi.deserialize_fmu_state(r.c, bytes, size, &copy), "fmi2DeSerializeFMUstate");
+        free(bytes);
+        run_free(&r); /* the three FMU states go with the instance */
+        if (i + 1 == warm) rss_warm = rss_kib();
+    }
+    printf("rss_kib %ld %ld\n", rss_warm, rss_kib());
+    return 0;
+}
+
 int main(int argc, char **argv) {
     if (argc < 5) die("usage: stress_host LIB GUID VRS MODE ...");
     void *library = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -335,6 +431,7 @@ int main(int argc, char **argv) {
     fmi.serialized_fmu_state_size = symbol(library, "fmi2SerializedFMUstateSize");
     fmi.serialize_fmu_state = symbol(library, "fmi2SerializeFMUstate");
     fmi.deserialize_fmu_state = symbol(library, "fmi2DeSerializeFMUstate");
+    fmi.get_real_status = symbol(library, "fmi2GetRealStatus");
     const char *mode = argv[4];
     int status;
     if (!strcmp(mode, "cycles") && argc == 8)
@@ -343,6 +440,14 @@ int main(int argc, char **argv) {
         status = threads(atoi(argv[5]), atoi(argv[6]), atof(argv[7]), !strcmp(argv[8], "-") ? -1 : atol(argv[8]));
     else if (!strcmp(mode, "handoff") && argc == 7)
         status = handoff(atoi(argv[5]), atof(argv[6]));
+    else if (!strcmp(mode, "longrun") && argc == 11) {
+        fmi2ValueReference energy[3] = {(fmi2ValueReference)atol(argv[7]), (fmi2ValueReference)atol(argv[8]),
+                                        (fmi2ValueReference)atol(argv[9])};
+        status = longrun(atol(argv[5]), atof(argv[6]), energy, !strcmp(argv[10], "-") ? -1 : atol(argv[10]));
+    } else if (!strcmp(mode, "traps") && argc == 7)
+        status = traps(atof(argv[5]), !strcmp(argv[6], "-") ? -1 : atol(argv[6]));
+    else if (!strcmp(mode, "unfreed") && argc == 8)
+        status = unfreed(atol(argv[5]), atoi(argv[6]), atof(argv[7]));
     else if (!strcmp(mode, "noalloc") && argc == 7)
         status = noalloc(atoi(argv[5]), atof(argv[6]));
     else
