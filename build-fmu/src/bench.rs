@@ -1,4 +1,4 @@
-//! `cargo xtask bench`: accuracy per cost of the solvers inside `fmi2DoStep`. Prints three
+//! `cargo xtask bench`: accuracy per cost of the solvers inside `fmi2DoStep`. Prints four
 //! Markdown tables and asserts nothing:
 //!
 //! 1. per model and tolerance, right-hand-side evaluations, wall time and achieved error for
@@ -8,7 +8,9 @@
 //!    entry points linked from its rlib into the bench binary `benches/do_step.rs` (so that
 //!    Python's call overhead is not measured);
 //! 3. what the FMU's own floating-point environment costs a step of 1 ms, with the host's
-//!    environment the default one and with its traps enabled, side by side.
+//!    environment the default one and with its traps enabled, side by side;
+//! 4. what an instance costs a native host: `.so` size, fmi2Instantiate + fmi2FreeInstance
+//!    and the first instance's resident memory (`bench_instantiate.rs`).
 
 use std::process::Command;
 
@@ -79,7 +81,7 @@ pub fn run() -> Result<(), String> {
     for row in environment_rows {
         println!("| {row} |");
     }
-    Ok(())
+    crate::bench_instantiate::run(&python)
 }
 
 /// A `FENV model default trapping switch` line as a table row with the ratios.
