@@ -48,6 +48,7 @@ from robustness_figures import FIGURES
 
 MODELS = packaged_models()
 SOLVER_VR = 1_000_000_000
+FIXED_STEP_VR = 1_000_000_001
 SOLVERS = {"dopri5": 1, "dop853": 2, "rk4": 3}
 
 
@@ -65,6 +66,10 @@ def started(model: str, start: float, stop: float | None = None, solver: str | N
     assert instance.call("fmi2SetupExperiment", 0, 0.0, start, int(defined), stop if defined else 0.0) == Status.OK
     if solver:
         assert instance.call("fmi2SetInteger", vr_array([SOLVER_VR]), 1, (ctypes.c_int * 1)(SOLVERS[solver])) == 0
+    if solver == "rk4":
+        # Internal steps of at most 3 ms: 0.01 s and its roundings at t0 both take 4 (with
+        # the default 1 ms, 0.01 s rounded up at t0 rightly takes 11 where 0.01 takes 10).
+        assert set_reals(instance, {FIXED_STEP_VR: 0.003}) == Status.OK
     assert instance.call("fmi2EnterInitializationMode") == Status.OK
     assert instance.call("fmi2ExitInitializationMode") == Status.OK
     return info, instance

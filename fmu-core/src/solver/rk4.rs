@@ -26,7 +26,7 @@ impl Rk4 {
     }
 
     /// Integrates `dx/dt = f(t, x)` from `t0` to `t0 + h` in equal internal steps no larger
-    /// than `max_step`, so that the last one lands exactly on `t0 + h`. `derivative` is
+    /// than `max_step` (up to rounding), so that the last one lands exactly on `t0 + h`. `derivative` is
     /// f(t0, x) on entry and f at the point reached on return. A request of more than
     /// [`MAX_INTERNAL_STEPS`] steps is refused before any is taken.
     #[allow(clippy::too_many_arguments)]
@@ -43,7 +43,11 @@ impl Rk4 {
         // The span the host's time really advances by (at t0 = 1.7e9 s, h = 0.01 s rounds
         // to a multiple of 2.4e-7 s): the state moves by the time the instance reports.
         let span = (t0 + h) - t0;
-        let steps = (span / max_step).ceil().max(1.0);
+        // A span within the rounding of t of a whole number of `max_step` takes that many
+        // steps (0.1 s from t0 = 0.3 s spans 0.10000000000000003 s, and steps of 0.01 s
+        // should stay 10, not flicker to 11 with the rounding of t).
+        let rounding = 8.0 * f64::EPSILON * t0.abs().max((t0 + h).abs());
+        let steps = ((span - rounding) / max_step).ceil().max(1.0);
         if steps > MAX_INTERNAL_STEPS as f64 {
             return Err(SolverFailure::TooManySteps { time: t0 });
         }

@@ -412,13 +412,19 @@ fn every_method_runs_at_epoch_like_times_as_at_zero() {
             .collect()
     };
     let run = |t0: f64, steps: &[f64], method: Method, start: [f64; 2]| {
+        // rk4 with internal steps of at most 3 ms: 0.01 s and its roundings at t0 take 4
+        // (with 1 ms, 0.01 s rounded up at t0 would rightly take 11 where 0.01 takes 10).
+        let solver = match method {
+            Method::Rk4 => rk4(0.003),
+            _ => settings(method),
+        };
         let mut integrator = Integrator::new(&[1.0, 1.0]);
         let mut x = start;
         let mut trajectory = Vec::new();
         let mut t = t0;
         for &h in steps {
             integrator
-                .integrate(settings(method), 1e-8, &mut pendulum, t, h, &mut x)
+                .integrate(solver, 1e-8, &mut pendulum, t, h, &mut x)
                 .unwrap_or_else(|failure| panic!("{method:?} from t0 = {t0}: {failure}"));
             t += h;
             trajectory.extend(x);
