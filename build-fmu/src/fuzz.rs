@@ -166,42 +166,18 @@ fn run_target(
     })
 }
 
-pub fn run(args: &[String]) -> Result<Vec<Report>, String> {
-    let mut seconds = DEFAULT_SECONDS;
-    let mut kind = Build::Stable;
-    let mut selected: Vec<&'static str> = Vec::new();
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--asan" => {
-                if !nightly_available() {
-                    return Err(format!(
-                        "--asan needs the {NIGHTLY} toolchain (rustup toolchain install {NIGHTLY})"
-                    ));
-                }
-                kind = Build::AddressSanitizer
-            }
-            "--seconds" => {
-                seconds = it
-                    .next()
-                    .and_then(|s| s.parse().ok())
-                    .ok_or("--seconds needs a whole number")?
-            }
-            name => {
-                selected.push(TARGETS.iter().find(|t| **t == name).ok_or_else(|| {
-                    format!("no fuzz target '{name}'; the targets are {TARGETS:?}")
-                })?)
-            }
-        }
-    }
-    if selected.is_empty() {
-        selected = TARGETS.to_vec();
+/// Builds the targets, then runs each of `selected` for `seconds` from its kept corpus.
+pub fn run(seconds: u32, selected: &[&'static str], kind: Build) -> Result<Vec<Report>, String> {
+    if kind == Build::AddressSanitizer && !nightly_available() {
+        return Err(format!(
+            "--asan needs the {NIGHTLY} toolchain (rustup toolchain install {NIGHTLY})"
+        ));
     }
     let triple = host_triple()?;
     build(&triple, kind)?;
     let binaries = kind.directory().join(&triple).join("release");
     let mut reports = Vec::new();
-    for target in selected {
+    for &target in selected {
         let report = run_target(&binaries.join(target), target, seconds, kind)?;
         println!(
             "fuzz {}{}: {} inputs in {} s, no crash",

@@ -66,8 +66,64 @@ pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
     Ok(python)
 }
 
-pub fn run(pytest_args: &[String]) -> Result<(), String> {
+/// Headless Chromium for the documentation test: `$CHROMIUM`, or `chromium` on PATH, or, when
+/// neither runs and this runs as root (as CI does), Debian's `chromium` installed with apt-get.
+pub(crate) fn ensure_chromium() -> Result<(), String> {
+    let runs = |program: &str| {
+        Command::new(program)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if let Ok(program) = std::env::var("CHROMIUM") {
+        return if runs(&program) {
+            Ok(())
+        } else {
+            Err(format!("$CHROMIUM={program} does not run"))
+        };
+    }
+    if runs("chromium") {
+        return Ok(());
+    }
+    let root = Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| o.stdout.starts_with(b"0\n"));
+    if !root {
+        return Err(
+            "the documentation test needs headless Chromium: install it \
+                    (`sudo apt-get install -y chromium`) or point $CHROMIUM at a Chromium binary"
+                .to_string(),
+        );
+    }
+    println!("installing chromium (apt-get) for the documentation test");
+    run_command(
+        Command::new("apt-get").args(["update", "-qq"]),
+        "apt-get update",
+    )?;
+    run_command(
+        Command::new("apt-get")
+            .env("DEBIAN_FRONTEND", "noninteractive")
+            .args(["install", "-y", "-qq", "chromium"]),
+        "apt-get install chromium",
+    )
+}
+
+/// What a pytest run does with the README's generated figures (`tests/support/readme_figures.py`):
+/// rewrite them, compare them (a full run), or neither (a selection of tests counts less).
+fn readme_figures_mode(pytest_args: &[String], update_readme: bool) -> Option<&'static str> {
+    if update_readme {
+        Some("update")
+    } else if pytest_args.is_empty() {
+        Some("check")
+    } else {
+        None
+    }
+}
+
+pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
     let root = workspace_root();
+    ensure_chromium()?;
     run_command(
         cargo().args(["test", "--workspace", "--quiet"]),
         "cargo test --workspace",
@@ -83,33 +139,67 @@ pub fn run(pytest_args: &[String]) -> Result<(), String> {
     let ssp_dir = target_dir().join("ssp");
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
     let python = python_environment(&root)?;
-    run_command(
-        Command::new(&python)
-            .current_dir(&root)
-            .env("FMU_DIR", &fmu_dir)
-            .env("FMU_TEST_DIR", &test_fmu_dir)
-            .env("SSP_DIR", &ssp_dir)
-            .args(["-m", "pytest", "tests", "-q", "-p", "no:cacheprovider"])
-            .args(pytest_args),
-        "pytest tests",
-    )?;
+    let mut pytest = Command::new(&python);
+    pytest
+        .current_dir(&root)
+        .env("FMU_DIR", &fmu_dir)
+        .env("FMU_TEST_DIR", &test_fmu_dir)
+        .env("SSP_DIR", &ssp_dir)
+        .env_remove("README_FIGURES")
+        // -rs: every skip prints its reason.
+        .args([
+            "-m",
+            "pytest",
+            "tests",
+            "-q",
+            "-rs",
+            "-p",
+            "no:cacheprovider",
+        ])
+        .args(pytest_args);
+    if let Some(mode) = readme_figures_mode(pytest_args, update_readme) {
+        pytest.env("README_FIGURES", mode);
+    }
+    run_command(&mut pytest, "pytest tests")?;
     // A bounded fuzzing run of every target, and one under AddressSanitizer where the
     // nightly toolchain is installed; their figures join those pytest wrote.
-    let reports = crate::fuzz::run(&[])?;
+    let reports = crate::fuzz::run(
+        crate::fuzz::DEFAULT_SECONDS,
+        crate::fuzz::TARGETS,
+        crate::fuzz::Build::Stable,
+    )?;
     let figures = target_dir().join("robustness-figures.md");
     let mut text = std::fs::read_to_string(&figures).unwrap_or_default();
-    text.push_str(&crate::fuzz::figures_line(&reports));
+    let mut fuzzing_lines = crate::fuzz::figures_line(&reports);
     if crate::fuzz::nightly_available() {
-        let reports = crate::fuzz::run(&["--asan".to_string()])?;
-        text.push_str(&crate::fuzz::figures_line(&reports));
+        let asan = crate::fuzz::run(
+            crate::fuzz::DEFAULT_SECONDS,
+            crate::fuzz::TARGETS,
+            crate::fuzz::Build::AddressSanitizer,
+        )?;
+        fuzzing_lines.push_str(&crate::fuzz::figures_line(&asan));
     } else {
         println!(
             "SKIPPED fuzzing under AddressSanitizer: no nightly toolchain \
              (rustup toolchain install nightly); the stable fuzzing run above has no sanitizer"
         );
     }
+    text.push_str(&fuzzing_lines);
     std::fs::write(&figures, text).map_err(|e| format!("{}: {e}", figures.display()))?;
     println!("robustness figures of this run: {}", figures.display());
+    if update_readme {
+        let fuzzing = target_dir().join("fuzzing-figures.md");
+        std::fs::write(&fuzzing, &fuzzing_lines)
+            .map_err(|e| format!("{}: {e}", fuzzing.display()))?;
+        run_command(
+            Command::new(&python)
+                .current_dir(&root)
+                .args(["tests/support/readme_figures.py", "write", "fuzzing"])
+                .arg(&fuzzing),
+            "tests/support/readme_figures.py write fuzzing",
+        )?;
+        println!("README.md's generated figures rewritten from this run");
+    }
     Ok(())
 }
 

@@ -540,7 +540,7 @@ pub fn print_environment_cost<M: Model>(api: Fmi2) {
     set_mxcsr(TRAPPING);
     let start = Instant::now();
     for _ in 0..SWITCHES {
-        std::hint::black_box(fmu_core::fenv::FmuEnvironment::enter());
+        drop(std::hint::black_box(fmu_core::fenv::FmuEnvironment::enter()));
     }
     let switch = start.elapsed().as_nanos() as f64 / SWITCHES as f64;
     set_mxcsr(DEFAULT);
