@@ -6,11 +6,13 @@
 //! numerical faults; an FMU whose step overflows (inputs of 1e308) would then kill the host
 //! with SIGFPE, where it should return fmi2Discard.
 //!
-//! Cost: reading the SSE control and status register and the x87 control word is all a call
-//! does when the host's environment is the default one (the usual case); otherwise it saves
-//! the host's environment (`stmxcsr`, `fnstenv`), installs the default (`ldmxcsr`, `fninit`)
-//! and restores the host's on return (`fldenv`, `ldmxcsr`). `cargo xtask bench` prints both
-//! costs next to one fmi2DoStep of 1 ms.
+//! On x86_64 the FMU's arithmetic is SSE arithmetic (the ABI passes `double` in SSE
+//! registers; Rust's `f64` and glibc's `double` functions use SSE, never the x87 unit), so
+//! the environment that matters is MXCSR. A call reads it (`stmxcsr`); only when it differs
+//! from the default (exceptions masked, round to nearest, no flush-to-zero; the exception
+//! flags are not part of it) does the call install the default and restore the host's
+//! MXCSR, flags included, on return (`ldmxcsr` twice). `cargo xtask bench` prints the cost
+//! next to one fmi2DoStep of 1 ms.
 //!
 //! Only x86_64 is handled; on other targets the host's environment is used as it is (see
 //! the README's limitations).
@@ -21,22 +23,13 @@ const DEFAULT_MXCSR: u32 = 0x1f80;
 /// The exception flags of MXCSR (sticky status bits, not part of the environment chosen).
 #[cfg(target_arch = "x86_64")]
 const MXCSR_FLAGS: u32 = 0x3f;
-/// The x87 control word of `fninit`: every exception masked, 64-bit precision, to nearest.
-#[cfg(target_arch = "x86_64")]
-const DEFAULT_X87_CONTROL: u16 = 0x037f;
 
 /// The host's environment while the FMU computes; dropping it restores the host's.
 #[must_use = "the host's environment is restored when the guard is dropped"]
 pub struct FmuEnvironment {
+    /// The host's MXCSR, when it differed from the default.
     #[cfg(target_arch = "x86_64")]
-    saved: Option<Saved>,
-}
-
-#[cfg(target_arch = "x86_64")]
-struct Saved {
-    mxcsr: u32,
-    /// The 28-byte x87 environment of `fnstenv` (control, status and tag words, pointers).
-    x87: [u32; 7],
+    saved: Option<u32>,
 }
 
 impl FmuEnvironment {
@@ -45,27 +38,12 @@ impl FmuEnvironment {
     pub fn enter() -> FmuEnvironment {
         #[cfg(target_arch = "x86_64")]
         {
-            let (mxcsr, control) = current();
-            if mxcsr & !MXCSR_FLAGS == DEFAULT_MXCSR && control == DEFAULT_X87_CONTROL {
+            let mxcsr = current();
+            if mxcsr & !MXCSR_FLAGS == DEFAULT_MXCSR {
                 return FmuEnvironment { saved: None };
             }
-            let mut x87 = [0u32; 7];
-            // SAFETY: `fnstenv` writes 28 bytes into `x87`, `fninit` resets the x87 unit
-            // (its register stack is empty between calls by the ABI) and `ldmxcsr` loads a
-            // valid MXCSR; none touches memory of Rust's.
-            unsafe {
-                std::arch::asm!(
-                    "fnstenv [{env}]",
-                    "fninit",
-                    "ldmxcsr [{mxcsr}]",
-                    env = in(reg) x87.as_mut_ptr(),
-                    mxcsr = in(reg) &DEFAULT_MXCSR,
-                    options(nostack, preserves_flags),
-                );
-            }
-            FmuEnvironment {
-                saved: Some(Saved { mxcsr, x87 }),
-            }
+            set(DEFAULT_MXCSR);
+            FmuEnvironment { saved: Some(mxcsr) }
         }
         #[cfg(not(target_arch = "x86_64"))]
         FmuEnvironment {}
@@ -84,38 +62,41 @@ impl Drop for FmuEnvironment {
     #[inline]
     fn drop(&mut self) {
         #[cfg(target_arch = "x86_64")]
-        if let Some(saved) = &self.saved {
-            // SAFETY: the values were saved by `stmxcsr` and `fnstenv` on this thread.
-            unsafe {
-                std::arch::asm!(
-                    "fldenv [{env}]",
-                    "ldmxcsr [{mxcsr}]",
-                    env = in(reg) saved.x87.as_ptr(),
-                    mxcsr = in(reg) &saved.mxcsr,
-                    options(nostack, preserves_flags, readonly),
-                );
-            }
+        if let Some(mxcsr) = self.saved {
+            set(mxcsr);
         }
     }
 }
 
-/// MXCSR and the x87 control word.
+/// MXCSR.
 #[cfg(target_arch = "x86_64")]
 #[inline]
-fn current() -> (u32, u16) {
+fn current() -> u32 {
     let mut mxcsr = 0u32;
-    let mut control = 0u16;
-    // SAFETY: both instructions only store into the given locations.
+    // SAFETY: `stmxcsr` only stores into the given location.
     unsafe {
         std::arch::asm!(
-            "stmxcsr [{mxcsr}]",
-            "fnstcw [{control}]",
-            mxcsr = in(reg) &mut mxcsr,
-            control = in(reg) &mut control,
+            "stmxcsr [{}]",
+            in(reg) &mut mxcsr,
             options(nostack, preserves_flags),
         );
     }
-    (mxcsr, control)
+    mxcsr
+}
+
+/// Loads MXCSR.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn set(mxcsr: u32) {
+    // SAFETY: `ldmxcsr` loads a value this module read with `stmxcsr` or the default; no
+    // reserved bit is set.
+    unsafe {
+        std::arch::asm!(
+            "ldmxcsr [{}]",
+            in(reg) &mxcsr,
+            options(nostack, preserves_flags, readonly),
+        );
+    }
 }
 
 /// Runs `f` in the FMU's environment.
@@ -129,25 +110,19 @@ pub fn in_fmu_environment<R>(f: impl FnOnce() -> R) -> R {
 mod tests {
     use super::*;
 
-    fn set_mxcsr(value: u32) {
-        unsafe {
-            std::arch::asm!("ldmxcsr [{}]", in(reg) &value, options(nostack, preserves_flags, readonly));
-        }
-    }
-
     #[test]
     fn a_hosts_unmasked_overflow_trap_is_masked_inside_and_restored_after() {
         let host = DEFAULT_MXCSR & !(1 << 10) & !(1 << 7); // overflow and invalid unmasked
-        set_mxcsr(host);
+        set(host);
         let (inside, replaced) = in_fmu_environment(|| {
             let big: f64 = std::hint::black_box(1e308);
             let overflowed = std::hint::black_box(big * 10.0);
             let invalid = std::hint::black_box(overflowed - overflowed);
             assert!(overflowed.is_infinite() && invalid.is_nan());
-            (current().0, FmuEnvironment::enter().replaced_the_hosts())
+            (current(), FmuEnvironment::enter().replaced_the_hosts())
         });
-        let after = current().0;
-        set_mxcsr(DEFAULT_MXCSR);
+        let after = current();
+        set(DEFAULT_MXCSR);
         assert_eq!(inside & !MXCSR_FLAGS, DEFAULT_MXCSR);
         assert!(!replaced, "inside, the environment is the FMU's already");
         assert_eq!(

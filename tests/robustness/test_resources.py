@@ -151,8 +151,7 @@ def test_8_threads_under_helgrind_show_no_data_race():
     model = "DoubleInvertedPendulum"
     if model not in MODELS:
         pytest.skip(f"{model} is not among the packaged models")
-    if shutil.which("valgrind") is None:
-        pytest.fail("valgrind is not installed (Debian: apt-get install valgrind)", pytrace=False)
+    hosts.require_tool("valgrind", "valgrind")
     command = ["valgrind", "--tool=helgrind", "--error-exitcode=99", str(host_binary()), *arguments(model),
                "threads", str(THREADS), "50", step_size(model), first_input(model)]
     assert run(command, timeout=600)["mismatches"] == ["0"]
