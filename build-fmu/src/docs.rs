@@ -3,8 +3,10 @@
 //! its default parameters and how `fmi2DoStep` integrates, all from the declaration. One
 //! self-contained page: its style sheet is inline and it loads nothing, so it reads the same
 //! offline, from the unzipped FMU or inside a tool.
-//! Every variable's row, the runtime's parameters too, comes from [`Variable`].
+//! Every variable's row, the runtime's parameters too, comes from [`Variable`]; the list of
+//! the C functions the binary exports from fmu-core's table of them.
 
+use fmu_core::fmi2_api::{c_prototype, SIGNATURES};
 use fmu_core::solver::settings::{FIXED_STEP, SOLVER};
 use fmu_core::solver::{MAX_INTERNAL_STEPS, MIN_RELATIVE_TOLERANCE};
 use fmu_core::variables::{Start, Type, Variable};
@@ -131,7 +133,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
          <p>The same binary is a Model Exchange FMU (the host integrates; no events). Both interfaces give exact \
          directional derivatives (dual numbers through the same equations), FMU states that can be saved, restored and \
          serialized, and, in Co-Simulation, input derivatives of orders 1 and 2 and output derivatives of orders 1 and 2.</p>\n\
-         </body>\n</html>\n",
+         {functions}</body>\n</html>\n",
         style = STYLE,
         name = escape(decl.name),
         summary = escape(decl.documentation.summary),
@@ -148,5 +150,30 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
         fixed_step = FIXED_STEP.start,
         min_rtol = MIN_RELATIVE_TOLERANCE,
         max_steps = MAX_INTERNAL_STEPS,
+        functions = c_functions_html(),
     )
+}
+
+/// The 44 C functions the binary exports, by group, as their prototypes (from fmu-core's
+/// table, the one `export_fmi2!` writes them from).
+fn c_functions_html() -> String {
+    let mut out = String::from(
+        "<h2>C functions</h2>\n<p>The binary exports the 44 functions of FMI 2.0 \
+         (<code>fmi2Functions.h</code>), with these prototypes:</p>\n",
+    );
+    let mut group = None;
+    for signature in SIGNATURES {
+        let title = signature.group.title();
+        if group != Some(title) {
+            if group.is_some() {
+                out.push_str("</pre>\n");
+            }
+            out.push_str(&format!("<h3>{title}</h3>\n<pre>"));
+            group = Some(title);
+        }
+        out.push_str(&escape(&c_prototype(signature)));
+        out.push('\n');
+    }
+    out.push_str("</pre>\n");
+    out
 }

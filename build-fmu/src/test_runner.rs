@@ -139,6 +139,7 @@ pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
     let ssp_dir = target_dir().join("ssp");
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
     let python = python_environment(&root)?;
+    crate::header_check::run(&python)?;
     let mut pytest = Command::new(&python);
     pytest
         .current_dir(&root)

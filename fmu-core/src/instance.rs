@@ -15,13 +15,13 @@ use std::marker::PhantomData;
 use std::path::PathBuf;
 
 use crate::c_types::Status;
+use crate::call_sequence::{InstanceState, Interface};
 use crate::declaration::{ModelDeclaration, Slot};
 use crate::derivatives::{Duals, InputPolynomials};
-use crate::fmu_state::HandedOut;
 use crate::logging::{Category, Logger};
+use crate::marking::HandedOut;
 use crate::model::Model;
 use crate::solver::{Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
-use crate::states::{InstanceState, Interface};
 use crate::variables::{places, runtime_enumeration, runtime_real, Phase, Place, Variable};
 
 /// A failed call: the status to return and the one line that says why.
@@ -132,7 +132,7 @@ pub struct Instance<M: Model> {
     /// Work arrays of the dual-number evaluations.
     duals: Duals,
     /// The FMU states handed to the host and not freed yet, freed with the instance.
-    pub fmu_states: HandedOut,
+    pub fmu_states: HandedOut<Vec<u8>>,
     _model: PhantomData<M>,
 }
 

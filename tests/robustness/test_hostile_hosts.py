@@ -347,7 +347,7 @@ def test_free_fmu_state_given_the_state_where_its_address_is_expected_refuses(mo
     status = instance.call("fmi2FreeFMUstate", state)  # the state, not &state
     FIGURES.bad_kinds["fmi2FreeFMUstate given the state where its address is expected"] += 1
     assert status == Status.ERROR
-    one_error_line(instance, "fmi2FreeFMUstate", "is an FMU state itself")
+    one_error_line(instance, "fmi2FreeFMUstate", "itself, not the address of a variable")
     assert instance.call("fmi2FreeFMUstate", ctypes.byref(state)) == Status.OK
     assert state.value is None
     instance.free()
