@@ -7,8 +7,8 @@
 //! 2. nanoseconds per `fmi2DoStep` at h = 1 ms for each solver, through each model's C
 //!    entry points linked from its rlib into the bench binary `benches/do_step.rs` (so that
 //!    Python's call overhead is not measured);
-//! 3. what the FMU's own floating-point environment costs a step of 1 ms, with the host's
-//!    environment the default one and with its traps enabled, side by side;
+//! 3. what the FMU's own floating-point environment adds to a call when the host has enabled
+//!    floating-point traps, next to one step of 1 ms;
 //! 4. what an instance costs a native host: `.so` size, fmi2Instantiate + fmi2FreeInstance
 //!    and the first instance's resident memory (`bench_instantiate.rs`).
 
@@ -71,34 +71,27 @@ pub fn run(update_readme: bool) -> Result<(), String> {
         println!("| {row} |");
     }
     println!(
-        "\nThe FMU's own floating-point environment (`fmu_core::fenv`), one fmi2DoStep at h = 1 ms with the \
-         default solver, medians of 5 runs (`benches/do_step.rs`):\n"
+        "\nThe FMU's own floating-point environment (`fmu_core::fenv`): what it adds to a call when the \
+         host has enabled floating-point traps, against one fmi2DoStep at h = 1 ms with the default solver \
+         (`benches/do_step.rs`):\n"
     );
-    println!(
-        "| model | ns per step, host's environment the default | ns per step, host's traps enabled | \
-         cost of the switch | ns per save, replace and restore | its share of a step |"
-    );
-    println!("|---|---:|---:|---:|---:|---:|");
+    println!("| model | ns per fmi2DoStep | ns per MXCSR read, replace and restore | its share of a step |");
+    println!("|---|---:|---:|---:|");
     for row in environment_rows {
         println!("| {row} |");
     }
     crate::bench_instantiate::run(&python)
 }
 
-/// A `FENV model default trapping switch` line as a table row with the ratios.
+/// A `FENV model step switch` line as a table row with the ratio.
 fn environment_row(line: &str) -> Option<String> {
     let fields: Vec<&str> = line.strip_prefix("FENV ")?.split_whitespace().collect();
-    let [model, default, trapping, switch] = fields[..] else {
+    let [model, step, switch] = fields[..] else {
         return None;
     };
-    let (d, t, s): (f64, f64, f64) = (
-        default.parse().ok()?,
-        trapping.parse().ok()?,
-        switch.parse().ok()?,
-    );
+    let (step, switch): (f64, f64) = (step.parse().ok()?, switch.parse().ok()?);
     Some(format!(
-        "{model} | {d:.0} | {t:.0} | {:+.1} % | {s:.1} | {:.2} %",
-        100.0 * (t - d) / d,
-        100.0 * s / d
+        "{model} | {step:.0} | {switch:.1} | {:.2} %",
+        100.0 * switch / step
     ))
 }

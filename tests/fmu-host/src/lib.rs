@@ -398,11 +398,11 @@ pub fn print_do_step_timings<M: Model>(api: Fmi2) {
 }
 
 /// What the FMU's own floating-point environment costs (`fmu_core::fenv`), as the line
-/// `FENV model ns_per_step_default ns_per_step_trapping ns_per_switch`: one `fmi2DoStep`
-/// at h = 1 ms (default solver) with the host's environment the default one (the FMU only
-/// reads it) and with the host's overflow, invalid and division-by-zero traps enabled (the
-/// FMU saves, replaces and restores it), medians of 5 runs of 10 s simulated, and the save,
-/// replace and restore alone.
+/// `FENV model ns_per_step ns_per_switch`: one `fmi2DoStep` at h = 1 ms (default solver,
+/// median of 5 runs of 10 s simulated) and, with the host's overflow, invalid and
+/// division-by-zero traps enabled, what the FMU adds to each call: reading, replacing and
+/// restoring MXCSR (a million times, averaged). With the host's environment the default one
+/// only the read remains.
 #[cfg(target_arch = "x86_64")]
 pub fn print_environment_cost<M: Model>(api: Fmi2) {
     const H: f64 = 1e-3;
@@ -414,34 +414,20 @@ pub fn print_environment_cost<M: Model>(api: Fmi2) {
     let set_mxcsr = |value: u32| unsafe {
         std::arch::asm!("ldmxcsr [{}]", in(reg) &value, options(nostack, preserves_flags, readonly));
     };
-    let median = |mut times: Vec<f64>| {
-        times.sort_by(f64::total_cmp);
-        times[times.len() / 2]
-    };
-    let mut per_step = [0.0; 2];
-    for (slot, mxcsr) in per_step.iter_mut().zip([DEFAULT, TRAPPING]) {
-        let mut times = Vec::new();
-        for _ in 0..REPEATS {
-            let slave = initialized::<M>(
-                api,
-                Method::DEFAULT,
-                M::DECLARATION.default_experiment.tolerance,
-            );
-            set_mxcsr(mxcsr);
-            let start = Instant::now();
-            for k in 0..STEPS {
-                let status = slave.do_step(k as f64 * H, H);
-                if status != OK {
-                    set_mxcsr(DEFAULT);
-                    panic!("{:?}", slave.take_log());
-                }
-            }
-            let elapsed = start.elapsed().as_nanos() as f64 / STEPS as f64;
-            set_mxcsr(DEFAULT);
-            times.push(elapsed);
+    let mut times = Vec::new();
+    for _ in 0..REPEATS {
+        let slave = initialized::<M>(
+            api,
+            Method::DEFAULT,
+            M::DECLARATION.default_experiment.tolerance,
+        );
+        let start = Instant::now();
+        for k in 0..STEPS {
+            assert_eq!(slave.do_step(k as f64 * H, H), OK, "{:?}", slave.take_log());
         }
-        *slot = median(times);
+        times.push(start.elapsed().as_nanos() as f64 / STEPS as f64);
     }
+    times.sort_by(f64::total_cmp);
     const SWITCHES: usize = 1_000_000;
     set_mxcsr(TRAPPING);
     let start = Instant::now();
@@ -451,10 +437,9 @@ pub fn print_environment_cost<M: Model>(api: Fmi2) {
     let switch = start.elapsed().as_nanos() as f64 / SWITCHES as f64;
     set_mxcsr(DEFAULT);
     println!(
-        "FENV {} {:.0} {:.0} {switch:.1}",
+        "FENV {} {:.0} {switch:.1}",
         M::DECLARATION.name,
-        per_step[0],
-        per_step[1]
+        times[REPEATS / 2]
     );
 }
 
