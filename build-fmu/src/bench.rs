@@ -1,4 +1,4 @@
-//! `cargo xtask bench`: accuracy per cost of the solvers inside `fmi2DoStep`. Prints four
+//! `cargo xtask bench`: accuracy per cost of the solvers inside `fmi2DoStep`. Prints five
 //! Markdown tables and asserts nothing:
 //!
 //! 1. per model and tolerance, right-hand-side evaluations, wall time and achieved error for
@@ -10,7 +10,8 @@
 //! 3. what the FMU's own floating-point environment adds to a call when the host has enabled
 //!    floating-point traps, next to one step of 1 ms;
 //! 4. what an instance costs a native host: `.so` size, fmi2Instantiate + fmi2FreeInstance
-//!    and the first instance's resident memory (`bench_instantiate.rs`).
+//!    and the first instance's resident memory (`bench_instantiate.rs`);
+//! 5. sweep throughput of `python/fmu_sweep`, serially and on two dask workers (`sweeps.rs`).
 
 use std::process::Command;
 
@@ -80,7 +81,11 @@ pub fn run(update_readme: bool) -> Result<(), String> {
     for row in environment_rows {
         println!("| {row} |");
     }
-    crate::bench_instantiate::run(&python)
+    crate::bench_instantiate::run(&python)?;
+    let ssp_dir = target_dir().join("ssp");
+    let systems: Vec<&'static crate::systems::System> = crate::systems::SYSTEMS.iter().collect();
+    crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
+    crate::sweeps::bench(&root, &python, &fmu_dir, &ssp_dir, update_readme)
 }
 
 /// A `FENV model step switch` line as a table row with the ratio.

@@ -34,6 +34,7 @@ mod header_check;
 mod models;
 mod package;
 mod ssp;
+mod sweeps;
 mod systems;
 mod test_runner;
 
@@ -47,6 +48,12 @@ fn update_model_descriptions() -> Result<(), String> {
     for model in models::MODELS {
         let path = dir.join(format!("{}.xml", model.name()));
         std::fs::write(&path, (model.model_description)().0)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
+        let fmi3 = dir.join("fmi3");
+        std::fs::create_dir_all(&fmi3).map_err(|e| e.to_string())?;
+        let path = fmi3.join(format!("{}.xml", model.name()));
+        std::fs::write(&path, (model.model_description_fmi3)())
             .map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {}", path.display());
     }
