@@ -38,9 +38,9 @@ def fmi_headers() -> Path:
     return Path(fmpy.__file__).parent / "c-code"
 
 
-def compile_host(out: Path, *extra: str) -> Path:
-    compiler = os.environ.get("CC", "cc")
-    command = [compiler, "-O2", "-g", "-std=c11", "-Wall", "-Wextra", "-Werror", "-pthread", *extra,
+def compile_host(out: Path, *extra: str, compiler: list[str] | None = None) -> Path:
+    compiler = compiler or [os.environ.get("CC", "cc")]
+    command = [*compiler, "-O2", "-g", "-std=c11", "-Wall", "-Wextra", "-Werror", "-pthread", *extra,
                f"-I{fmi_headers()}", str(HOST_SOURCE), "-ldl", "-o", str(out)]
     subprocess.run(command, check=True, capture_output=True, text=True)
     return out

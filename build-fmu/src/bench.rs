@@ -18,7 +18,7 @@ pub fn run() -> Result<(), String> {
     let root = workspace_root();
     let fmu_dir = target_dir().join("fmu");
     let all: Vec<&'static crate::models::Entry> = MODELS.iter().collect();
-    package(&all, &fmu_dir)?;
+    package(&all, &fmu_dir, &crate::toolchain::Build::select(false)?)?;
     let python = python_environment(&root)?;
     println!("\nAccuracy per cost, 10 s simulated (`tests/bench_solvers.py`):\n");
     run_command(

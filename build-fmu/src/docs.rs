@@ -1,9 +1,39 @@
 //! `documentation/index.html` of an FMU: the model's equations, variable table, default
-//! parameters and their source, all from the declaration.
+//! parameters and their source, all from the declaration, and the platform the binary
+//! needs, from the binary itself.
 
 use fmu_core::solver::settings::{self, Method, SolverSettings};
 use fmu_core::solver::{MAX_INTERNAL_STEPS, MIN_RELATIVE_TOLERANCE};
 use fmu_core::{Initial, ModelDeclaration};
+
+use crate::elf;
+
+/// What the documentation states about the binary it ships with.
+pub struct Platform<'a> {
+    /// The oldest glibc the build promises and the packager checked; `None` for a native build.
+    pub glibc_floor: Option<&'a str>,
+    pub report: &'a elf::Report,
+}
+
+fn platform_section(platform: &Platform) -> String {
+    let newest = platform.report.newest_glibc.as_deref().unwrap_or("none");
+    let floor = match platform.glibc_floor {
+        Some(floor) => format!(
+            "glibc {floor} or newer (CentOS/RHEL 7 and every later distribution); the packager checked \
+             that the library references no glibc symbol version above GLIBC_{floor} (the newest is {newest}), \
+             and the project's tests load and step it inside a Debian 11 root"
+        ),
+        None => format!(
+            "glibc {} or newer: a native build, linked against the build machine's glibc",
+            newest.trim_start_matches("GLIBC_")
+        ),
+    };
+    format!(
+        "<h2>Platform</h2>\n<p><code>binaries/linux64/</code>: x86_64 Linux with {floor}. \
+         The library needs these shared libraries and no others: {}.</p>\n",
+        escape(&platform.report.needed.join(", "))
+    )
+}
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
@@ -16,7 +46,7 @@ fn number(value: f64) -> String {
     format!("{value}")
 }
 
-pub fn index_html(decl: &ModelDeclaration) -> String {
+pub fn index_html(decl: &ModelDeclaration, platform: &Platform) -> String {
     let mut rows = String::new();
     let mut row = |name: &str,
                    vr: u32,
@@ -147,7 +177,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
          <p>The same binary is a Model Exchange FMU (the host integrates; no events). Both interfaces give exact \
          directional derivatives (dual numbers through the same equations), FMU states that can be saved, restored and \
          serialized, and, in Co-Simulation, input derivatives of orders 1 and 2 and output derivatives of orders 1 and 2.</p>\n\
-         </body>\n</html>\n",
+         {platform}</body>\n</html>\n",
         name = escape(decl.name),
         summary = escape(decl.documentation.summary),
         equations = escape(decl.documentation.equations),
@@ -161,5 +191,6 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
         fixed_step = defaults.fixed_step,
         min_rtol = MIN_RELATIVE_TOLERANCE,
         max_steps = MAX_INTERNAL_STEPS,
+        platform = platform_section(platform),
     )
 }

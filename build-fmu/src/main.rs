@@ -1,7 +1,9 @@
 //! `cargo xtask`: the project's build automation.
 //!
-//! - `package-fmus [--model NAME] [--out DIR]`: build every model and write its `.fmu`;
-//!   `--test-models` builds the test-only models of `tests/models/` instead.
+//! - `package-fmus [--model NAME] [--out DIR] [--native]`: build every model for glibc 2.17
+//!   (cargo-zigbuild and Zig, installed into `target/tools/` the first time) and write its
+//!   `.fmu`; `--native` builds with plain cargo for this machine's glibc; `--test-models`
+//!   builds the test-only models of `tests/models/` instead.
 //! - `update-model-descriptions`: rewrite the checked-in `modelDescription/*.xml` after an
 //!   intended interface change (a test fails while they differ from what a build generates).
 //! - `package-systems [--system NAME] [--out DIR]`: the FMUs of each closed loop, then its
@@ -19,16 +21,19 @@ mod docs;
 mod elf;
 mod fuzz;
 mod models;
+mod old_distro;
 mod package;
 mod ssp;
 mod systems;
 mod test_runner;
+mod toolchain;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: cargo xtask <command>\n\
-  package-fmus [--model NAME] [--out DIR]   build the models and write target/fmu/<Model>.fmu\n\
+  package-fmus [--model NAME] [--out DIR]   build the models for glibc 2.17 and write target/fmu/<Model>.fmu\n\
+  package-fmus --native                     the same with plain cargo, for this machine's glibc\n\
   package-fmus --test-models [--out DIR]    the test-only models, into target/fmu-test/\n\
   package-systems [--system NAME] [--out DIR]  the closed loops' FMUs, then target/ssp/<System>.ssp and\n\
                                             target/ssp/<System>/OspSystemStructure.xml\n\
@@ -41,14 +46,17 @@ const USAGE: &str = "usage: cargo xtask <command>\n\
 struct PackageArgs {
     models: Vec<&'static models::Entry>,
     out: PathBuf,
+    native: bool,
 }
 
 fn parse_package_args(args: &[String]) -> Result<PackageArgs, String> {
     let mut selected = Vec::new();
     let mut out = package::target_dir().join("fmu");
+    let mut native = false;
     let mut it = args.iter();
     while let Some(arg) = it.next() {
         match arg.as_str() {
+            "--native" => native = true,
             "--model" => {
                 let name = it.next().ok_or("--model needs a model name")?;
                 let entry = models::find(name).ok_or_else(|| {
@@ -76,6 +84,7 @@ fn parse_package_args(args: &[String]) -> Result<PackageArgs, String> {
     Ok(PackageArgs {
         models: selected,
         out,
+        native,
     })
 }
 
@@ -135,7 +144,7 @@ pub fn package_systems(
         }
     }
     let fmu_dir = package::target_dir().join("fmu");
-    package::package(&needed, &fmu_dir)?;
+    package::package(&needed, &fmu_dir, &toolchain::Build::select(false)?)?;
     write_systems(selected, &fmu_dir, out)
 }
 
@@ -154,7 +163,8 @@ fn run(args: &[String]) -> Result<(), String> {
     match args.first().map(String::as_str) {
         Some("package-fmus") => {
             let a = parse_package_args(&args[1..])?;
-            package::package(&a.models, &a.out).map(|_| ())
+            let build = toolchain::Build::select(a.native)?;
+            package::package(&a.models, &a.out, &build).map(|_| ())
         }
         Some("package-systems") => {
             let (selected, out) = parse_system_args(&args[1..])?;

@@ -1,14 +1,16 @@
-//! `cargo xtask package-fmus`: builds each model's cdylib in release mode and zips it with its
+//! `cargo xtask package-fmus`: builds each model's cdylib in release mode (for glibc 2.17, or
+//! natively: `toolchain.rs`), checks what the binary needs (`elf.rs`) and zips it with its
 //! generated modelDescription.xml and documentation into `<out>/<ModelName>.fmu`. Entries are
 //! sorted and carry a fixed timestamp, so two runs give byte-identical archives.
 
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use zip::write::SimpleFileOptions;
 
+use crate::docs::Platform;
 use crate::models::Entry;
+use crate::toolchain::Build;
 use crate::{docs, elf};
 
 pub fn workspace_root() -> PathBuf {
@@ -18,25 +20,19 @@ pub fn workspace_root() -> PathBuf {
         .unwrap_or_default()
 }
 
-/// Runs `cargo build --release` for the given packages.
-pub fn build_release(packages: &[&str]) -> Result<PathBuf, String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    let mut command = Command::new(cargo);
-    command
-        .current_dir(workspace_root())
-        .args(["build", "--release", "--lib"]);
+/// Builds the given packages' release cdylibs; returns the folder holding them.
+pub fn build_release(packages: &[&str], build: &Build) -> Result<PathBuf, String> {
+    let mut command = build.release_command();
     for p in packages {
         command.args(["--package", p]);
     }
     let status = command
         .status()
-        .map_err(|e| format!("could not run cargo build: {e}"))?;
+        .map_err(|e| format!("could not run the release build: {e}"))?;
     if !status.success() {
-        return Err(format!(
-            "cargo build --release of {packages:?} failed ({status})"
-        ));
+        return Err(format!("release build of {packages:?} failed ({status})"));
     }
-    Ok(target_dir().join("release"))
+    Ok(build.release_dir())
 }
 
 pub fn target_dir() -> PathBuf {
@@ -46,7 +42,7 @@ pub fn target_dir() -> PathBuf {
 }
 
 /// The bytes of the .fmu archive of one model, from its built library.
-pub fn fmu_bytes(model: &Entry, library: &[u8]) -> Result<Vec<u8>, String> {
+pub fn fmu_bytes(model: &Entry, library: &[u8], platform: &Platform) -> Result<Vec<u8>, String> {
     let (xml, _guid) = (model.model_description)();
     let files: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".to_string(), xml.into_bytes()),
@@ -56,7 +52,7 @@ pub fn fmu_bytes(model: &Entry, library: &[u8]) -> Result<Vec<u8>, String> {
         ),
         (
             "documentation/index.html".to_string(),
-            docs::index_html(&model.declaration).into_bytes(),
+            docs::index_html(&model.declaration, platform).into_bytes(),
         ),
     ];
     zip_archive(files)
@@ -82,7 +78,11 @@ pub fn zip_archive(mut files: Vec<(String, Vec<u8>)>) -> Result<Vec<u8>, String>
     Ok(cursor.into_inner())
 }
 
-pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn package(
+    models: &[&'static Entry],
+    out: &Path,
+    build: &Build,
+) -> Result<Vec<PathBuf>, String> {
     for model in models {
         model
             .declaration
@@ -90,26 +90,42 @@ pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, St
             .map_err(|e| format!("{}: {e}", model.name()))?;
     }
     let packages: Vec<&str> = models.iter().map(|m| m.package).collect();
-    let release = build_release(&packages)?;
+    let release = build_release(&packages, build)?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut written = Vec::new();
     for model in models {
         let library_path = release.join(model.library_file());
         let library = std::fs::read(&library_path)
             .map_err(|e| format!("cannot read {}: {e}", library_path.display()))?;
-        let report =
-            elf::report(&library).map_err(|e| format!("{}: {e}", library_path.display()))?;
+        let report = checked_report(&library, build)
+            .map_err(|e| format!("{}: {e}", library_path.display()))?;
+        let platform = Platform {
+            glibc_floor: build.glibc_floor(),
+            report: &report,
+        };
         let path = out.join(format!("{}.fmu", model.name()));
-        std::fs::write(&path, fmu_bytes(model, &library)?)
+        std::fs::write(&path, fmu_bytes(model, &library, &platform)?)
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         println!(
-            "wrote {} ({} KiB binary; needs {}; newest glibc symbol version {})",
+            "wrote {} ({} KiB binary; {}; {})",
             path.display(),
             library.len() / 1024,
-            report.needed.join(", "),
-            report.newest_glibc.as_deref().unwrap_or("none")
+            report.summary(),
+            match build.glibc_floor() {
+                Some(floor) => format!("within the glibc {floor} floor"),
+                None => "native build, no glibc floor checked".to_string(),
+            }
         );
         written.push(path);
     }
     Ok(written)
+}
+
+/// The binary's needs, refused when the build promises a glibc floor they exceed.
+fn checked_report(library: &[u8], build: &Build) -> Result<elf::Report, String> {
+    let report = elf::report(library)?;
+    if let Some(floor) = build.glibc_floor() {
+        report.check_floor(floor)?;
+    }
+    Ok(report)
 }

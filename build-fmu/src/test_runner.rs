@@ -72,20 +72,30 @@ pub fn run(pytest_args: &[String]) -> Result<(), String> {
         cargo().args(["test", "--workspace", "--quiet"]),
         "cargo test --workspace",
     )?;
+    let build = crate::toolchain::Build::select(false)?;
     let fmu_dir = target_dir().join("fmu");
     let all: Vec<&'static crate::models::Entry> = crate::models::MODELS.iter().collect();
-    crate::package::package(&all, &fmu_dir)?;
+    crate::package::package(&all, &fmu_dir, &build)?;
     let test_fmu_dir = target_dir().join("fmu-test");
     let test_models: Vec<&'static crate::models::Entry> =
         crate::models::TEST_MODELS.iter().collect();
-    crate::package::package(&test_models, &test_fmu_dir)?;
+    crate::package::package(&test_models, &test_fmu_dir, &build)?;
     let systems: Vec<&'static crate::systems::System> = crate::systems::SYSTEMS.iter().collect();
     let ssp_dir = target_dir().join("ssp");
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
     let python = python_environment(&root)?;
+    let (roots_variable, roots) = crate::old_distro::prepare()?.environment();
+    let mut pytest = Command::new(&python);
+    if let Some(zig) = build.zig() {
+        // The old-distribution test compiles its C host for glibc 2.17 with `zig cc`.
+        pytest
+            .env("ZIG", zig)
+            .env("ZIG_GLOBAL_CACHE_DIR", crate::toolchain::zig_cache());
+    }
     run_command(
-        Command::new(&python)
+        pytest
             .current_dir(&root)
+            .env(roots_variable, roots)
             .env("FMU_DIR", &fmu_dir)
             .env("FMU_TEST_DIR", &test_fmu_dir)
             .env("SSP_DIR", &ssp_dir)

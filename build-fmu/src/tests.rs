@@ -1,5 +1,14 @@
+use crate::docs::Platform;
+use crate::elf::Report;
 use crate::models::MODELS;
 use crate::package::{fmu_bytes, workspace_root};
+
+fn stand_in_report() -> Report {
+    Report {
+        needed: vec!["libc.so.6".to_string()],
+        newest_glibc: Some("GLIBC_2.14".to_string()),
+    }
+}
 
 #[test]
 fn generated_model_descriptions_equal_the_checked_in_copies() {
@@ -21,10 +30,15 @@ fn generated_model_descriptions_equal_the_checked_in_copies() {
 #[test]
 fn packaging_twice_gives_byte_identical_archives() {
     let library = b"\x7fELF stand-in bytes".to_vec();
+    let report = stand_in_report();
+    let platform = Platform {
+        glibc_floor: Some("2.17"),
+        report: &report,
+    };
     for model in MODELS {
         assert_eq!(
-            fmu_bytes(model, &library).unwrap(),
-            fmu_bytes(model, &library).unwrap()
+            fmu_bytes(model, &library, &platform).unwrap(),
+            fmu_bytes(model, &library, &platform).unwrap()
         );
     }
 }
@@ -32,8 +46,13 @@ fn packaging_twice_gives_byte_identical_archives() {
 #[test]
 fn archive_holds_the_binary_under_the_model_identifier() {
     use std::io::Cursor;
+    let report = stand_in_report();
+    let platform = Platform {
+        glibc_floor: Some("2.17"),
+        report: &report,
+    };
     for model in MODELS {
-        let bytes = fmu_bytes(model, b"binary").unwrap();
+        let bytes = fmu_bytes(model, b"binary", &platform).unwrap();
         let archive = zip::ZipArchive::new(Cursor::new(bytes)).unwrap();
         let mut names: Vec<&str> = archive.file_names().collect();
         names.sort();

@@ -19,6 +19,12 @@
  *       counts calls of malloc, calloc and realloc while STEPS fmi2DoStep run (built with
  *       -DCOUNT_ALLOCATIONS -rdynamic, so that the library's calls reach these wrappers;
  *       "allocations_in_do_step K").
+ *   stress_host LIB GUID VRS trajectory STEPS H [VR VALUE]
+ *       one instance, with the Real VR set to VALUE after initialization when given, steps
+ *       STEPS times and prints every value after every step as the hex bits of the double
+ *       ("STEP BITS..."): equal output means bitwise equal trajectories. A step that does
+ *       not return fmi2OK ends the run with "step I status S". Used to compare runs inside
+ *       an older Linux distribution (chroot) with runs on the build machine.
  *
  * VRS is a comma-separated list of the Real value references to read after each step.
  * The FMI types come from the standard's headers (fmpy ships them; -I that folder).
@@ -312,6 +318,35 @@ static int noalloc(int steps, double h) {
 #endif
 }
 
+static int trajectory(int steps, double h, long set_vr, double set_value) {
+    struct run r = {0, steps, h, -1, NULL, 0.0, 0};
+    fmi2Real values[MAX_VRS];
+    run_instantiate(&r);
+    if (set_vr >= 0) {
+        fmi2ValueReference vr = (fmi2ValueReference)set_vr;
+        check(fmi.set_real(r.c, &vr, 1, &set_value), "fmi2SetReal");
+    }
+    for (int i = 0; i < steps; i++) {
+        fmi2Status status = fmi.do_step(r.c, r.time, h, fmi2True);
+        if (status != fmi2OK) {
+            printf("step %d status %d\n", i, (int)status);
+            fmi.free_instance(r.c);
+            return 0;
+        }
+        r.time += h;
+        check(fmi.get_real(r.c, vrs, nvrs, values), "fmi2GetReal");
+        printf("%d", i);
+        for (size_t k = 0; k < nvrs; k++) {
+            uint64_t bits;
+            memcpy(&bits, &values[k], sizeof bits);
+            printf(" %016llx", (unsigned long long)bits);
+        }
+        printf("\n");
+    }
+    run_free(&r);
+    return 0;
+}
+
 int main(int argc, char **argv) {
     if (argc < 5) die("usage: stress_host LIB GUID VRS MODE ...");
     void *library = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -336,7 +371,7 @@ int main(int argc, char **argv) {
     fmi.serialize_fmu_state = symbol(library, "fmi2SerializeFMUstate");
     fmi.deserialize_fmu_state = symbol(library, "fmi2DeSerializeFMUstate");
     const char *mode = argv[4];
-    int status;
+    int status = 2; /* die() exits; clang cannot tell */
     if (!strcmp(mode, "cycles") && argc == 8)
         status = cycles(atol(argv[5]), atoi(argv[6]), atof(argv[7]));
     else if (!strcmp(mode, "threads") && argc == 9)
@@ -345,6 +380,9 @@ int main(int argc, char **argv) {
         status = handoff(atoi(argv[5]), atof(argv[6]));
     else if (!strcmp(mode, "noalloc") && argc == 7)
         status = noalloc(atoi(argv[5]), atof(argv[6]));
+    else if (!strcmp(mode, "trajectory") && (argc == 7 || argc == 9))
+        status = trajectory(atoi(argv[5]), atof(argv[6]), argc == 9 ? atol(argv[7]) : -1,
+                            argc == 9 ? atof(argv[8]) : 0.0);
     else
         die("unknown mode or wrong number of arguments");
     printf("unexpected_error_lines %ld\n", atomic_load(&unexpected_lines));

@@ -1,0 +1,183 @@
+//! How the models' cdylibs are compiled. By default for glibc 2.17 (`x86_64-unknown-linux-gnu.2.17`)
+//! with cargo-zigbuild and Zig, which link against Zig's glibc 2.17 stubs and its static
+//! unwinder instead of the build machine's glibc and libgcc_s; `--native` keeps plain
+//! `cargo build` for the build machine's own glibc. Both tools are pinned and installed
+//! into `target/tools/` the first time they are needed: cargo-zigbuild from crates.io
+//! (`cargo install`), Zig from the `ziglang` package on PyPI (`pip install --target`).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::package::{target_dir, workspace_root};
+use crate::test_runner::run_command;
+
+pub const CARGO_ZIGBUILD_VERSION: &str = "0.25.0";
+pub const ZIGLANG_VERSION: &str = "0.15.2";
+/// The oldest glibc the default build runs on: the floor of manylinux2014 (CentOS 7), below
+/// every maintained Linux distribution and the minimum of Rust's std for this target.
+pub const GLIBC_FLOOR: &str = "2.17";
+pub const RUST_TARGET: &str = "x86_64-unknown-linux-gnu";
+
+/// Where a build's binaries go inside the `.fmu`, and what they need.
+pub enum Build {
+    /// Plain `cargo build`: the build machine's glibc and libgcc_s.
+    Native,
+    /// cargo-zigbuild for `x86_64-unknown-linux-gnu.2.17`.
+    Glibc217(ZigTools),
+}
+
+pub struct ZigTools {
+    pub cargo_zigbuild: PathBuf,
+    pub zig: PathBuf,
+}
+
+impl Build {
+    /// The build `--native` asks for, or else the glibc 2.17 build with its tools installed.
+    pub fn select(native: bool) -> Result<Build, String> {
+        if native {
+            Ok(Build::Native)
+        } else {
+            ZigTools::installed().map(Build::Glibc217)
+        }
+    }
+
+    /// The oldest glibc this build promises, checked on every binary; none for a native build.
+    pub fn glibc_floor(&self) -> Option<&'static str> {
+        match self {
+            Build::Native => None,
+            Build::Glibc217(_) => Some(GLIBC_FLOOR),
+        }
+    }
+
+    /// A `cargo build --release --lib` (or its zigbuild equivalent), to which the caller adds
+    /// the packages.
+    pub fn release_command(&self) -> Command {
+        let mut command = match self {
+            Build::Native => {
+                let mut c =
+                    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string()));
+                c.arg("build");
+                c
+            }
+            Build::Glibc217(tools) => {
+                let mut c = Command::new(&tools.cargo_zigbuild);
+                c.arg("zigbuild")
+                    .args(["--target", &format!("{RUST_TARGET}.{GLIBC_FLOOR}")])
+                    .env("CARGO_ZIGBUILD_ZIG_PATH", &tools.zig)
+                    .env("ZIG_GLOBAL_CACHE_DIR", zig_cache());
+                c
+            }
+        };
+        command
+            .current_dir(workspace_root())
+            .args(["--release", "--lib"]);
+        command
+    }
+
+    /// The Zig compiler of a glibc 2.17 build.
+    pub fn zig(&self) -> Option<&Path> {
+        match self {
+            Build::Native => None,
+            Build::Glibc217(tools) => Some(&tools.zig),
+        }
+    }
+
+    /// Where the release libraries land.
+    pub fn release_dir(&self) -> PathBuf {
+        match self {
+            Build::Native => target_dir().join("release"),
+            Build::Glibc217(_) => target_dir().join(RUST_TARGET).join("release"),
+        }
+    }
+}
+
+pub fn tools_dir() -> PathBuf {
+    target_dir().join("tools")
+}
+
+/// Zig's cache (its glibc 2.17 stubs, libunwind, compiled C), kept with the tools.
+pub fn zig_cache() -> PathBuf {
+    tools_dir().join("zig-cache")
+}
+
+impl ZigTools {
+    /// The pinned tools, installed into `target/tools/` unless they already are there.
+    pub fn installed() -> Result<ZigTools, String> {
+        let why = |e: String| {
+            format!(
+                "cannot install the glibc {GLIBC_FLOOR} toolchain (cargo-zigbuild {CARGO_ZIGBUILD_VERSION} \
+                 from crates.io, ziglang {ZIGLANG_VERSION} from PyPI): {e}; `--native` builds for this \
+                 machine's glibc instead"
+            )
+        };
+        let tools = ZigTools {
+            cargo_zigbuild: install_cargo_zigbuild().map_err(why)?,
+            zig: install_zig().map_err(why)?,
+        };
+        Ok(tools)
+    }
+}
+
+fn install_cargo_zigbuild() -> Result<PathBuf, String> {
+    let root = tools_dir().join(format!("cargo-zigbuild-{CARGO_ZIGBUILD_VERSION}"));
+    let binary = root.join("bin/cargo-zigbuild");
+    if binary.is_file() {
+        return Ok(binary);
+    }
+    println!(
+        "installing cargo-zigbuild {CARGO_ZIGBUILD_VERSION} from crates.io into {} (first build only)",
+        root.display()
+    );
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    run_command(
+        Command::new(cargo)
+            .args(["install", "--quiet", "--locked"])
+            .args(["cargo-zigbuild", "--version", CARGO_ZIGBUILD_VERSION])
+            .arg("--root")
+            .arg(&root),
+        "cargo install cargo-zigbuild",
+    )?;
+    Ok(binary)
+}
+
+fn install_zig() -> Result<PathBuf, String> {
+    let folder = tools_dir().join(format!("ziglang-{ZIGLANG_VERSION}"));
+    let zig = folder.join("ziglang/zig");
+    if zig.is_file() {
+        return Ok(zig);
+    }
+    println!(
+        "installing Zig {ZIGLANG_VERSION} (PyPI package ziglang) into {} (first build only)",
+        folder.display()
+    );
+    // Into a scratch folder first, so that an interrupted install is never taken for a
+    // finished one.
+    let partial = tools_dir().join(format!("ziglang-{ZIGLANG_VERSION}.partial"));
+    remove_if_present(&partial)?;
+    let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".to_string());
+    run_command(
+        Command::new(python)
+            .args([
+                "-m",
+                "pip",
+                "install",
+                "--quiet",
+                "--disable-pip-version-check",
+            ])
+            .args(["--no-deps", "--only-binary", ":all:", "--target"])
+            .arg(&partial)
+            .arg(format!("ziglang=={ZIGLANG_VERSION}")),
+        "pip install ziglang",
+    )?;
+    std::fs::rename(&partial, &folder)
+        .map_err(|e| format!("cannot move {} into place: {e}", partial.display()))?;
+    Ok(zig)
+}
+
+fn remove_if_present(path: &Path) -> Result<(), String> {
+    match std::fs::remove_dir_all(path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(format!("cannot remove {}: {e}", path.display())),
+    }
+}
