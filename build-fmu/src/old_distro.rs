@@ -79,6 +79,10 @@ fn build_root(suite: &str, release: &str, root: &Path) -> Result<(), String> {
     let mirror = debian_mirror()?;
     let partial = root.with_extension("partial");
     clear_partial_root(&partial)?;
+    if let Some(parent) = root.parent() {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+    }
     let log = root.with_extension("log");
     println!(
         "building a minimal {release} ({suite}) root with debootstrap from {mirror} into {} \
