@@ -3,10 +3,12 @@
 //!
 //! 1. per model and tolerance, right-hand-side evaluations, wall time and achieved error for
 //!    10 s simulated, through the packaged FMU in fmpy, next to scipy's DOP853 and RK45 on
-//!    the same equations (`tests/bench_solvers.py`);
+//!    the same equations (`tests/support/bench_solvers.py`);
 //! 2. nanoseconds per `fmi2DoStep` at h = 1 ms for each solver, through each model's C
 //!    entry points linked from its rlib into the bench binary `benches/do_step.rs` (so that
-//!    Python's call overhead is not measured).
+//!    Python's call overhead is not measured);
+//! 3. what an instance costs a native host: `.so` size, fmi2Instantiate + fmi2FreeInstance
+//!    and the first instance's resident memory (`bench_instantiate.rs`).
 
 use std::process::Command;
 
@@ -18,15 +20,16 @@ pub fn run() -> Result<(), String> {
     let root = workspace_root();
     let fmu_dir = target_dir().join("fmu");
     let all: Vec<&'static crate::models::Entry> = MODELS.iter().collect();
-    package(&all, &fmu_dir, &crate::toolchain::Build::select(false)?)?;
+    let build = crate::toolchain::Build::select(false)?;
+    package(&all, &fmu_dir, &build)?;
     let python = python_environment(&root)?;
-    println!("\nAccuracy per cost, 10 s simulated (`tests/bench_solvers.py`):\n");
+    println!("\nAccuracy per cost, 10 s simulated (`tests/support/bench_solvers.py`):\n");
     run_command(
         Command::new(&python)
-            .current_dir(root.join("tests"))
+            .current_dir(root.join("tests/support"))
             .env("FMU_DIR", &fmu_dir)
             .arg("bench_solvers.py"),
-        "python tests/bench_solvers.py",
+        "python tests/support/bench_solvers.py",
     )?;
     let mut rows = Vec::new();
     for model in MODELS {
@@ -63,5 +66,5 @@ pub fn run() -> Result<(), String> {
     for row in rows {
         println!("| {row} |");
     }
-    Ok(())
+    crate::bench_instantiate::run(&python, &build.release_dir())
 }
