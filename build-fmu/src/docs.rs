@@ -145,3 +145,44 @@ pub fn index_html(decl: &ModelDeclaration, platform: &Platform) -> String {
         platform = platform_section(platform),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{platform_section, Platform};
+    use crate::elf::Report;
+
+    fn report(needed: &[&str], newest: &str) -> Report {
+        Report {
+            needed: needed.iter().map(|s| s.to_string()).collect(),
+            newest_glibc: Some(newest.to_string()),
+        }
+    }
+
+    #[test]
+    fn the_platform_section_states_the_floor_the_packager_checked_or_the_native_glibc() {
+        let floor = report(&["libm.so.6", "libc.so.6"], "GLIBC_2.14");
+        let text = platform_section(&Platform {
+            glibc_floor: Some("2.17"),
+            report: &floor,
+        });
+        assert!(
+            text.contains("x86_64 Linux with glibc 2.17 or newer"),
+            "{text}"
+        );
+        assert!(text.contains("the newest is GLIBC_2.14"), "{text}");
+        assert!(
+            text.contains("and no others: libm.so.6, libc.so.6."),
+            "{text}"
+        );
+        let native = report(&["libgcc_s.so.1", "libc.so.6"], "GLIBC_2.34");
+        let text = platform_section(&Platform {
+            glibc_floor: None,
+            report: &native,
+        });
+        assert!(
+            text.contains("x86_64 Linux with glibc 2.34 or newer: a native build"),
+            "{text}"
+        );
+        assert!(text.contains("libgcc_s.so.1, libc.so.6"), "{text}");
+    }
+}

@@ -20,6 +20,7 @@ import hosts
 import reference as pendulum_reference
 import reference_manipulator
 import reference_quadrotor
+from conftest import packaged_models
 from model_cases import MODELS
 
 
@@ -224,3 +225,23 @@ def test_libcosim_steps_without_error_log_lines_to_the_reference_state(fmu_path,
     error = {n: abs(final[vr[n]] - value) for n, value in expected.items()}
     assert max(error.values()) <= 1e-5, "libcosim's final state differs from the reference: " + ", ".join(
         f"{n} {e:.2e}" for n, e in error.items())
+
+
+# The C library family: what every glibc system has (build-fmu/src/elf.rs refuses the rest).
+C_LIBRARY_FAMILY = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "librt.so.1", "ld-linux-x86-64.so.2"}
+
+
+@pytest.mark.parametrize("model", packaged_models())
+def test_binary_loads_on_glibc_2_17_and_its_documentation_says_so(unpacked_fmu, model):
+    """Read with binutils' readelf, independently of the packager's own check."""
+    folder = unpacked_fmu(model)
+    library = folder / _so_path(model)
+    dynamic = subprocess.run(["readelf", "-d", str(library)], capture_output=True, text=True, check=True).stdout
+    needed = re.findall(r"\(NEEDED\)\s+Shared library: \[([^\]]+)\]", dynamic)
+    assert needed and set(needed) <= C_LIBRARY_FAMILY, f"{model} needs {needed}"
+    versions = subprocess.run(["readelf", "-V", str(library)], capture_output=True, text=True, check=True).stdout
+    glibc = [tuple(int(p) for p in v.split(".")) for v in re.findall(r"Name: GLIBC_([0-9.]+)", versions)]
+    assert glibc and max(glibc) <= (2, 17), f"{model} references GLIBC_{'.'.join(map(str, max(glibc)))}"
+    html = (folder / "documentation/index.html").read_text(encoding="utf-8")
+    assert "x86_64 Linux with glibc 2.17 or newer" in html, f"{model}'s documentation does not state its platform"
+    assert f"and no others: {', '.join(needed)}." in html
