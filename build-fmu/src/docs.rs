@@ -149,14 +149,7 @@ pub fn index_html(decl: &ModelDeclaration, platform: &Platform) -> String {
 #[cfg(test)]
 mod tests {
     use super::{platform_section, Platform};
-    use crate::elf::Report;
-
-    fn report(needed: &[&str], newest: &str) -> Report {
-        Report {
-            needed: needed.iter().map(|s| s.to_string()).collect(),
-            newest_glibc: Some(newest.to_string()),
-        }
-    }
+    use crate::elf::stand_in as report;
 
     #[test]
     fn the_platform_section_states_the_floor_the_packager_checked_or_the_native_glibc() {

@@ -113,16 +113,18 @@ impl Report {
     }
 }
 
+/// A report as the tests write one.
+#[cfg(test)]
+pub fn stand_in(needed: &[&str], newest: &str) -> Report {
+    Report {
+        needed: needed.iter().map(|s| s.to_string()).collect(),
+        newest_glibc: Some(newest.to_string()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Report;
-
-    fn report(needed: &[&str], newest: &str) -> Report {
-        Report {
-            needed: needed.iter().map(|s| s.to_string()).collect(),
-            newest_glibc: Some(newest.to_string()),
-        }
-    }
+    use super::stand_in as report;
 
     const FAMILY: &[&str] = &["libm.so.6", "libpthread.so.0", "libc.so.6", "libdl.so.2"];
 

@@ -25,6 +25,19 @@ pub(crate) fn cargo() -> Command {
     command
 }
 
+/// `python -m pip install`, quietly.
+pub(crate) fn pip_install(python: &Path) -> Command {
+    let mut command = Command::new(python);
+    command.args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ]);
+    command
+}
+
 /// The virtual environment, rebuilt whenever `tests/requirements.txt` changes.
 pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
     let requirements = root.join("tests/requirements.txt");
@@ -50,16 +63,7 @@ pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
         "python3 -m venv",
     )?;
     run_command(
-        Command::new(&python)
-            .args([
-                "-m",
-                "pip",
-                "install",
-                "--quiet",
-                "--disable-pip-version-check",
-                "-r",
-            ])
-            .arg(&requirements),
+        pip_install(&python).arg("-r").arg(&requirements),
         "pip install -r tests/requirements.txt",
     )?;
     std::fs::write(&stamp, stamp_value).map_err(|e| e.to_string())?;

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::package::{target_dir, workspace_root};
-use crate::test_runner::run_command;
+use crate::test_runner::{pip_install, run_command};
 
 pub const CARGO_ZIGBUILD_VERSION: &str = "0.25.0";
 pub const ZIGLANG_VERSION: &str = "0.15.2";
@@ -156,14 +156,7 @@ fn install_zig() -> Result<PathBuf, String> {
     remove_if_present(&partial)?;
     let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".to_string());
     run_command(
-        Command::new(python)
-            .args([
-                "-m",
-                "pip",
-                "install",
-                "--quiet",
-                "--disable-pip-version-check",
-            ])
+        pip_install(Path::new(&python))
             .args(["--no-deps", "--only-binary", ":all:", "--target"])
             .arg(&partial)
             .arg(format!("ziglang=={ZIGLANG_VERSION}")),
