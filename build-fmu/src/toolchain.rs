@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::time::Instant;
 
 use crate::package::{target_dir, workspace_root};
 use crate::test_runner::{pip_install, run_command};
@@ -129,6 +130,7 @@ fn install_cargo_zigbuild() -> Result<PathBuf, String> {
         root.display()
     );
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    let started = Instant::now();
     run_command(
         Command::new(cargo)
             .args(["install", "--quiet", "--locked"])
@@ -137,6 +139,10 @@ fn install_cargo_zigbuild() -> Result<PathBuf, String> {
             .arg(&root),
         "cargo install cargo-zigbuild",
     )?;
+    println!(
+        "installed cargo-zigbuild in {:.0} s",
+        started.elapsed().as_secs_f64()
+    );
     Ok(binary)
 }
 
@@ -155,6 +161,7 @@ fn install_zig() -> Result<PathBuf, String> {
     let partial = tools_dir().join(format!("ziglang-{ZIGLANG_VERSION}.partial"));
     remove_if_present(&partial)?;
     let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".to_string());
+    let started = Instant::now();
     run_command(
         pip_install(Path::new(&python))
             .args(["--no-deps", "--only-binary", ":all:", "--target"])
@@ -164,6 +171,7 @@ fn install_zig() -> Result<PathBuf, String> {
     )?;
     std::fs::rename(&partial, &folder)
         .map_err(|e| format!("cannot move {} into place: {e}", partial.display()))?;
+    println!("installed Zig in {:.0} s", started.elapsed().as_secs_f64());
     Ok(zig)
 }
 
