@@ -95,8 +95,7 @@ pub fn package(
     let mut written = Vec::new();
     for model in models {
         let library_path = release.join(model.library_file());
-        let library = std::fs::read(&library_path)
-            .map_err(|e| format!("cannot read {}: {e}", library_path.display()))?;
+        let library = build.library(&library_path)?;
         let report = checked_report(&library, build)
             .map_err(|e| format!("{}: {e}", library_path.display()))?;
         let platform = Platform {

@@ -65,7 +65,11 @@ impl Build {
                 c.arg("zigbuild")
                     .args(["--target", &format!("{RUST_TARGET}.{GLIBC_FLOOR}")])
                     .env("CARGO_ZIGBUILD_ZIG_PATH", &tools.zig)
-                    .env("ZIG_GLOBAL_CACHE_DIR", zig_cache());
+                    .env("ZIG_GLOBAL_CACHE_DIR", zig_cache())
+                    // Zig's linker strips all symbols or none: it links unstripped, and
+                    // `library` strips the debug sections only, as `strip = "debuginfo"`
+                    // does natively (the symbol table stays, for a host's backtraces).
+                    .env("CARGO_PROFILE_RELEASE_STRIP", "none");
                 c
             }
         };
@@ -89,6 +93,29 @@ impl Build {
             Build::Native => target_dir().join("release"),
             Build::Glibc217(_) => target_dir().join(RUST_TARGET).join("release"),
         }
+    }
+}
+
+impl Build {
+    /// The bytes of a built library as they go into the `.fmu`.
+    pub fn library(&self, path: &Path) -> Result<Vec<u8>, String> {
+        let finished = match self {
+            Build::Native => path.to_path_buf(),
+            Build::Glibc217(_) => {
+                let stripped = path.with_extension("so.stripped");
+                let strip = std::env::var("STRIP").unwrap_or_else(|_| "strip".to_string());
+                run_command(
+                    Command::new(&strip)
+                        .arg("--strip-debug")
+                        .arg("-o")
+                        .arg(&stripped)
+                        .arg(path),
+                    &format!("{strip} --strip-debug (binutils)"),
+                )?;
+                stripped
+            }
+        };
+        std::fs::read(&finished).map_err(|e| format!("cannot read {}: {e}", finished.display()))
     }
 }
 

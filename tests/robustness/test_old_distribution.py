@@ -84,7 +84,7 @@ def system(request, host, shim):
     shutil.copy2(host, work / "stress_host")
     shutil.copy2(shim, work / "libm_replay.so")
     figures_file(root).write_text(f"libm results and trajectories inside {suite} against this machine "
-                                  f"(tests/test_old_distribution.py)\n\n| FMU | libm calls | libm results that differ "
+                                  f"(tests/robustness/test_old_distribution.py)\n\n| FMU | libm calls | libm results that differ "
                                   f"| trajectory with {suite}'s libm: max difference / max(1, abs value) |\n"
                                   "|---|---:|---|---|\n")
     yield root, work, suite
