@@ -19,12 +19,14 @@ pub const ZIGLANG_VERSION: &str = "0.15.2";
 pub const GLIBC_FLOOR: &str = "2.17";
 pub const RUST_TARGET: &str = "x86_64-unknown-linux-gnu";
 
-/// Where a build's binaries go inside the `.fmu`, and what they need.
+/// How the release cdylibs are built.
+#[derive(Clone, Copy)]
 pub enum Build {
     /// Plain `cargo build`: the build machine's glibc and libgcc_s.
     Native,
-    /// cargo-zigbuild for `x86_64-unknown-linux-gnu.2.17`.
-    Glibc217(ZigTools),
+    /// cargo-zigbuild for `x86_64-unknown-linux-gnu.2.17`; its tools are installed when the
+    /// first build needs them.
+    Glibc217,
 }
 
 pub struct ZigTools {
@@ -33,12 +35,12 @@ pub struct ZigTools {
 }
 
 impl Build {
-    /// The build `--native` asks for, or else the glibc 2.17 build with its tools installed.
-    pub fn select(native: bool) -> Result<Build, String> {
+    /// The build `--native` asks for, or else the glibc 2.17 build.
+    pub fn select(native: bool) -> Build {
         if native {
-            Ok(Build::Native)
+            Build::Native
         } else {
-            ZigTools::installed().map(Build::Glibc217)
+            Build::Glibc217
         }
     }
 
@@ -46,13 +48,13 @@ impl Build {
     pub fn glibc_floor(&self) -> Option<&'static str> {
         match self {
             Build::Native => None,
-            Build::Glibc217(_) => Some(GLIBC_FLOOR),
+            Build::Glibc217 => Some(GLIBC_FLOOR),
         }
     }
 
-    /// A `cargo build --release --lib` (or its zigbuild equivalent), to which the caller adds
-    /// the packages.
-    pub fn release_command(&self) -> Command {
+    /// A `cargo build --release --lib` (or its zigbuild equivalent, installing the tools the
+    /// first time), to which the caller adds the packages.
+    pub fn release_command(&self) -> Result<Command, String> {
         let mut command = match self {
             Build::Native => {
                 let mut c =
@@ -60,7 +62,8 @@ impl Build {
                 c.arg("build");
                 c
             }
-            Build::Glibc217(tools) => {
+            Build::Glibc217 => {
+                let tools = ZigTools::installed()?;
                 let mut c = Command::new(&tools.cargo_zigbuild);
                 c.arg("zigbuild")
                     .args(["--target", &format!("{RUST_TARGET}.{GLIBC_FLOOR}")])
@@ -76,14 +79,14 @@ impl Build {
         command
             .current_dir(workspace_root())
             .args(["--release", "--lib"]);
-        command
+        Ok(command)
     }
 
     /// The Zig compiler of a glibc 2.17 build.
-    pub fn zig(&self) -> Option<&Path> {
+    pub fn zig(&self) -> Result<Option<PathBuf>, String> {
         match self {
-            Build::Native => None,
-            Build::Glibc217(tools) => Some(&tools.zig),
+            Build::Native => Ok(None),
+            Build::Glibc217 => ZigTools::installed().map(|tools| Some(tools.zig)),
         }
     }
 
@@ -91,7 +94,7 @@ impl Build {
     pub fn release_dir(&self) -> PathBuf {
         match self {
             Build::Native => target_dir().join("release"),
-            Build::Glibc217(_) => target_dir().join(RUST_TARGET).join("release"),
+            Build::Glibc217 => target_dir().join(RUST_TARGET).join("release"),
         }
     }
 }
@@ -101,7 +104,7 @@ impl Build {
     pub fn library(&self, path: &Path) -> Result<Vec<u8>, String> {
         let finished = match self {
             Build::Native => path.to_path_buf(),
-            Build::Glibc217(_) => {
+            Build::Glibc217 => {
                 let stripped = path.with_extension("so.stripped");
                 let strip = std::env::var("STRIP").unwrap_or_else(|_| "strip".to_string());
                 run_command(
