@@ -14,9 +14,11 @@
 //! - `venv`: the Python environment of the tests (`target/venv`), nothing else.
 //! - `test [--update-readme] [-- PYTEST_ARGS]`: every test of the project: the crates' unit
 //!   tests, then the packaged FMUs and systems through third-party hosts in a Python virtual
-//!   environment it creates itself, then a bounded fuzzing run. A full run (no pytest
+//!   environment it creates itself (after the check of the exported signatures against the
+//!   official FMI 2.0 headers, `header_check.rs`), then a bounded fuzzing run. A full run (no pytest
 //!   arguments) fails when the README's generated figures differ from its own;
 //!   `--update-readme` rewrites them instead.
+//! - `check-headers`: that check alone.
 //! - `bench [--update-readme]`: accuracy per cost of the solvers inside `fmi2DoStep` against
 //!   scipy, the time of one `fmi2DoStep`, and what an instance costs a native host (`.so`
 //!   size, fmi2Instantiate + fmi2FreeInstance, first-instance RSS); prints tables, asserts
@@ -29,6 +31,7 @@ mod cli;
 mod docs;
 mod elf;
 mod fuzz;
+mod header_check;
 mod models;
 mod old_distro;
 mod package;
@@ -99,6 +102,9 @@ fn run(command: Command) -> Result<(), String> {
             let python = test_runner::python_environment(&package::workspace_root())?;
             println!("the Python environment is ready: {}", python.display());
             Ok(())
+        }
+        Command::CheckHeaders => {
+            header_check::run(&test_runner::python_environment(&package::workspace_root())?)
         }
         Command::Test(a) => test_runner::run(&a.pytest_args, a.update_readme),
         Command::Bench(a) => bench::run(a.update_readme),

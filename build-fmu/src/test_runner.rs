@@ -144,6 +144,7 @@ pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
     let ssp_dir = target_dir().join("ssp");
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
     let python = python_environment(&root)?;
+    crate::header_check::run(&python)?;
     let (roots_variable, roots) = crate::old_distro::prepare()?.environment();
     let mut pytest = Command::new(&python);
     if let Some(zig) = build.zig()? {

@@ -12,19 +12,21 @@
 //! `modelDescription.xml` and its ModelStructure, `build-fmu` zips the files.
 
 pub mod c_types;
+pub mod call_sequence;
 pub mod declaration;
 pub mod derivatives;
 pub mod description;
 pub mod ffi;
+pub mod fmi2_api;
 pub mod fmu_state;
 pub mod instance;
 pub mod lagrangian;
 pub mod logging;
+pub mod marking;
 pub mod model;
 pub mod resource_location;
 pub mod solver;
 pub mod split_mix;
-pub mod states;
 /// Small models for the tests of this crate and of the packager's (`fmu-describe`), never
 /// part of an FMU.
 #[cfg(any(test, feature = "test-models"))]
