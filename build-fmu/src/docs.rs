@@ -36,7 +36,7 @@ fn platform_section(platform: &Platform) -> String {
         ),
     };
     format!(
-        "<h2>Platform</h2>\n<p><code>binaries/linux64/</code>: x86_64 Linux with {floor}. \
+        "<h2>Platform</h2>\n<p>The binary is for x86_64 Linux with {floor}. \
          The library needs these shared libraries and no others: {}.</p>\n",
         escape(&platform.report.needed.join(", "))
     )
