@@ -23,7 +23,8 @@ pub fn run(update_readme: bool) -> Result<(), String> {
     let root = workspace_root();
     let fmu_dir = target_dir().join("fmu");
     let all: Vec<&'static crate::models::Entry> = MODELS.iter().collect();
-    package(&all, &fmu_dir)?;
+    let build = crate::toolchain::Build::select(false);
+    package(&all, &fmu_dir, &build)?;
     let python = python_environment(&root)?;
     println!("\nAccuracy per cost, 10 s simulated (`tests/support/bench_solvers.py`):\n");
     run_command(
@@ -81,7 +82,7 @@ pub fn run(update_readme: bool) -> Result<(), String> {
     for row in environment_rows {
         println!("| {row} |");
     }
-    crate::bench_instantiate::run(&python)?;
+    crate::bench_instantiate::run(&python, &build.release_dir())?;
     let ssp_dir = target_dir().join("ssp");
     let systems: Vec<&'static crate::systems::System> = crate::systems::SYSTEMS.iter().collect();
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;

@@ -77,6 +77,10 @@ pub struct PackageFmus {
     /// Where to write the .fmu files (default target/fmu).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Plain cargo for this machine's glibc instead of the glibc 2.17 build (cargo-zigbuild
+    /// and Zig, installed into target/tools/ the first time).
+    #[arg(long)]
+    pub native: bool,
 }
 
 impl PackageFmus {

@@ -1,8 +1,9 @@
 //! `documentation/index.html` of an FMU: the model's summary, a table of its variables with
 //! their units, its equations (preformatted, as the model source writes them), the source of
-//! its default parameters and how `fmi2DoStep` integrates, all from the declaration. One
-//! self-contained page: its style sheet is inline and it loads nothing, so it reads the same
-//! offline, from the unzipped FMU or inside a tool.
+//! its default parameters and how `fmi2DoStep` integrates, all from the declaration, and the
+//! platform the binary needs, from the binary itself. One self-contained page: its style
+//! sheet is inline and it loads nothing, so it reads the same offline, from the unzipped FMU
+//! or inside a tool.
 //! Every variable's row, the runtime's parameters too, comes from [`Variable`]; the list of
 //! the C functions the binary exports from fmu-core's table of them.
 
@@ -11,6 +12,35 @@ use fmu_core::solver::settings::{FIXED_STEP, SOLVER};
 use fmu_core::solver::{MAX_INTERNAL_STEPS, MIN_RELATIVE_TOLERANCE};
 use fmu_core::variables::{Start, Type, Variable};
 use fmu_core::ModelDeclaration;
+
+use crate::elf;
+
+/// What the documentation states about the binary it ships with.
+pub struct Platform<'a> {
+    /// The oldest glibc the build promises and the packager checked; `None` for a native build.
+    pub glibc_floor: Option<&'a str>,
+    pub report: &'a elf::Report,
+}
+
+fn platform_section(platform: &Platform) -> String {
+    let newest = platform.report.newest_glibc.as_deref().unwrap_or("none");
+    let floor = match platform.glibc_floor {
+        Some(floor) => format!(
+            "glibc {floor} or newer (CentOS/RHEL 7 and every later distribution); the packager checked \
+             that the library references no glibc symbol version above GLIBC_{floor} (the newest is {newest}), \
+             and the project's tests load and step it inside a Debian 11 root"
+        ),
+        None => format!(
+            "glibc {} or newer: a native build, linked against the build machine's glibc",
+            newest.trim_start_matches("GLIBC_")
+        ),
+    };
+    format!(
+        "<h2>Platform</h2>\n<p>The binary is for x86_64 Linux with {floor}. \
+         The library needs these shared libraries and no others: {}.</p>\n",
+        escape(&platform.report.needed.join(", "))
+    )
+}
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
@@ -45,7 +75,7 @@ code,pre{font-family:ui-monospace,'SFMono-Regular',Menlo,Consolas,monospace}\
 pre{background:#f6f8fa;border:1px solid #c8d1d9;padding:1em;overflow-x:auto;line-height:1.4}\
 .summary{font-size:1.05em}.note{color:#57606a}";
 
-pub fn index_html(decl: &ModelDeclaration) -> String {
+pub fn index_html(decl: &ModelDeclaration, platform: &Platform) -> String {
     let mut rows = String::new();
     let mut row = |name: &str,
                    vr: u32,
@@ -133,7 +163,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
          <p>The same binary is a Model Exchange FMU (the host integrates; no events). Both interfaces give exact \
          directional derivatives (dual numbers through the same equations), FMU states that can be saved, restored and \
          serialized, and, in Co-Simulation, input derivatives of orders 1 and 2 and output derivatives of orders 1 and 2.</p>\n\
-         {functions}</body>\n</html>\n",
+         {platform}{functions}</body>\n</html>\n",
         style = STYLE,
         name = escape(decl.name),
         summary = escape(decl.documentation.summary),
@@ -150,6 +180,7 @@ pub fn index_html(decl: &ModelDeclaration) -> String {
         fixed_step = FIXED_STEP.start,
         min_rtol = MIN_RELATIVE_TOLERANCE,
         max_steps = MAX_INTERNAL_STEPS,
+        platform = platform_section(platform),
         functions = c_functions_html(),
     )
 }
@@ -176,4 +207,38 @@ fn c_functions_html() -> String {
     }
     out.push_str("</pre>\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{platform_section, Platform};
+    use crate::elf::stand_in as report;
+
+    #[test]
+    fn the_platform_section_states_the_floor_the_packager_checked_or_the_native_glibc() {
+        let floor = report(&["libm.so.6", "libc.so.6"], "GLIBC_2.14");
+        let text = platform_section(&Platform {
+            glibc_floor: Some("2.17"),
+            report: &floor,
+        });
+        assert!(
+            text.contains("x86_64 Linux with glibc 2.17 or newer"),
+            "{text}"
+        );
+        assert!(text.contains("the newest is GLIBC_2.14"), "{text}");
+        assert!(
+            text.contains("and no others: libm.so.6, libc.so.6."),
+            "{text}"
+        );
+        let native = report(&["libgcc_s.so.1", "libc.so.6"], "GLIBC_2.34");
+        let text = platform_section(&Platform {
+            glibc_floor: None,
+            report: &native,
+        });
+        assert!(
+            text.contains("x86_64 Linux with glibc 2.34 or newer: a native build"),
+            "{text}"
+        );
+        assert!(text.contains("libgcc_s.so.1, libc.so.6"), "{text}");
+    }
 }

@@ -2,8 +2,10 @@
 //! --help` describe every command; `cli.rs` holds the argument parser, this file only runs
 //! what it parsed.
 //!
-//! - `package-fmus [--model NAME] [--out DIR]`: build every model and write its `.fmu`;
-//!   `--test-models` builds the test-only models of `tests/models/` instead.
+//! - `package-fmus [--model NAME] [--out DIR] [--native]`: build every model for glibc 2.17
+//!   (cargo-zigbuild and Zig, installed into `target/tools/` the first time) and write its
+//!   `.fmu`; `--native` builds with plain cargo for this machine's glibc; `--test-models`
+//!   builds the test-only models of `tests/models/` instead.
 //! - `update-model-descriptions`: rewrite the checked-in `modelDescription/*.xml` after an
 //!   intended interface change (a test fails while they differ from what a build generates).
 //! - `package-systems [--system NAME] [--out DIR]`: the FMUs of each closed loop, then its
@@ -32,11 +34,13 @@ mod elf;
 mod fuzz;
 mod header_check;
 mod models;
+mod old_distro;
 mod package;
 mod ssp;
 mod sweeps;
 mod systems;
 mod test_runner;
+mod toolchain;
 
 use std::process::ExitCode;
 
@@ -74,7 +78,7 @@ pub fn package_systems(
         }
     }
     let fmu_dir = package::target_dir().join("fmu");
-    package::package(&needed, &fmu_dir)?;
+    package::package(&needed, &fmu_dir, &toolchain::Build::select(false))?;
     write_systems(selected, &fmu_dir, out)
 }
 
@@ -93,7 +97,8 @@ fn run(command: Command) -> Result<(), String> {
     match command {
         Command::PackageFmus(a) => {
             let (models, out) = a.selection();
-            package::package(&models, &out).map(|_| ())
+            let build = toolchain::Build::select(a.native);
+            package::package(&models, &out, &build).map(|_| ())
         }
         Command::PackageSystems(a) => {
             let (selected, out) = a.selection();

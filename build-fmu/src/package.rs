@@ -1,4 +1,5 @@
-//! `cargo xtask package-fmus`: builds each model's cdylib in release mode and zips it with its
+//! `cargo xtask package-fmus`: builds each model's cdylib in release mode (for glibc 2.17, or
+//! natively: `toolchain.rs`), checks what the binary needs (`elf.rs`) and zips it with its
 //! generated modelDescription.xml and documentation into `<out>/<ModelName>.fmu`. Entries are
 //! sorted and carry a fixed timestamp, so two runs give byte-identical archives. The same
 //! library, which exports both standards' functions, also goes into the FMI 3.0 FMU
@@ -7,11 +8,12 @@
 
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use zip::write::SimpleFileOptions;
 
+use crate::docs::Platform;
 use crate::models::Entry;
+use crate::toolchain::Build;
 use crate::{docs, elf};
 
 pub fn workspace_root() -> PathBuf {
@@ -21,25 +23,19 @@ pub fn workspace_root() -> PathBuf {
         .unwrap_or_default()
 }
 
-/// Runs `cargo build --release` for the given packages.
-pub fn build_release(packages: &[&str]) -> Result<PathBuf, String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    let mut command = Command::new(cargo);
-    command
-        .current_dir(workspace_root())
-        .args(["build", "--release", "--lib"]);
+/// Builds the given packages' release cdylibs; returns the folder holding them.
+pub fn build_release(packages: &[&str], build: &Build) -> Result<PathBuf, String> {
+    let mut command = build.release_command()?;
     for p in packages {
         command.args(["--package", p]);
     }
     let status = command
         .status()
-        .map_err(|e| format!("could not run cargo build: {e}"))?;
+        .map_err(|e| format!("could not run the release build: {e}"))?;
     if !status.success() {
-        return Err(format!(
-            "cargo build --release of {packages:?} failed ({status})"
-        ));
+        return Err(format!("release build of {packages:?} failed ({status})"));
     }
-    Ok(target_dir().join("release"))
+    Ok(build.release_dir())
 }
 
 pub fn target_dir() -> PathBuf {
@@ -49,7 +45,7 @@ pub fn target_dir() -> PathBuf {
 }
 
 /// The bytes of the .fmu archive of one model, from its built library.
-pub fn fmu_bytes(model: &Entry, library: &[u8]) -> Result<Vec<u8>, String> {
+pub fn fmu_bytes(model: &Entry, library: &[u8], platform: &Platform) -> Result<Vec<u8>, String> {
     let (xml, _guid) = (model.model_description)();
     let files: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".to_string(), xml.into_bytes()),
@@ -59,7 +55,7 @@ pub fn fmu_bytes(model: &Entry, library: &[u8]) -> Result<Vec<u8>, String> {
         ),
         (
             "documentation/index.html".to_string(),
-            docs::index_html(&model.declaration).into_bytes(),
+            docs::index_html(&model.declaration, platform).into_bytes(),
         ),
     ];
     zip_archive(files)
@@ -67,7 +63,7 @@ pub fn fmu_bytes(model: &Entry, library: &[u8]) -> Result<Vec<u8>, String> {
 
 /// The bytes of the FMI 3.0 .fmu archive of one model: the same library, under FMI 3.0's
 /// platform folder `binaries/x86_64-linux/`.
-pub fn fmu3_bytes(model: &Entry, library: &[u8]) -> Result<Vec<u8>, String> {
+pub fn fmu3_bytes(model: &Entry, library: &[u8], platform: &Platform) -> Result<Vec<u8>, String> {
     let files: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".to_string(),
@@ -79,7 +75,7 @@ pub fn fmu3_bytes(model: &Entry, library: &[u8]) -> Result<Vec<u8>, String> {
         ),
         (
             "documentation/index.html".to_string(),
-            docs::index_html(&model.declaration).into_bytes(),
+            docs::index_html(&model.declaration, platform).into_bytes(),
         ),
     ];
     zip_archive(files)
@@ -125,14 +121,18 @@ pub fn fmi3_function_names() -> Vec<&'static str> {
 /// is removed first and each new one is written under a temporary name and renamed when it
 /// is complete, so after a failure no `.fmu` from an earlier build is left to be simulated by
 /// mistake; the error says which models have none.
-pub fn package(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn package(
+    models: &[&'static Entry],
+    out: &Path,
+    build: &Build,
+) -> Result<Vec<PathBuf>, String> {
     for model in models {
         remove_file_if_present(&fmu_path(out, model))?;
         remove_file_if_present(&partial_path(out, model))?;
         remove_file_if_present(&fmu_path(&out.join("fmi3"), model))?;
         remove_file_if_present(&partial_path(&out.join("fmi3"), model))?;
     }
-    package_into(models, out).map_err(|error| {
+    package_into(models, out, build).map_err(|error| {
         let missing: Vec<&str> = models
             .iter()
             .filter(|m| !fmu_path(out, m).exists())
@@ -173,7 +173,11 @@ fn write_whole(path: &Path, partial: &Path, bytes: &[u8]) -> Result<(), String> 
         })
 }
 
-fn package_into(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, String> {
+fn package_into(
+    models: &[&'static Entry],
+    out: &Path,
+    build: &Build,
+) -> Result<Vec<PathBuf>, String> {
     for model in models {
         model
             .declaration
@@ -181,15 +185,14 @@ fn package_into(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, S
             .map_err(|e| format!("{}: {e}", model.name()))?;
     }
     let packages: Vec<&str> = models.iter().map(|m| m.package).collect();
-    let release = build_release(&packages)?;
+    let release = build_release(&packages, build)?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut written = Vec::new();
     for model in models {
         let library_path = release.join(model.library_file());
-        let library = std::fs::read(&library_path)
-            .map_err(|e| format!("cannot read {}: {e}", library_path.display()))?;
-        let report =
-            elf::report(&library).map_err(|e| format!("{}: {e}", library_path.display()))?;
+        let library = build.library(&library_path)?;
+        let report = checked_report(&library, build)
+            .map_err(|e| format!("{}: {e}", library_path.display()))?;
         let mut needed = fmi2_function_names();
         needed.extend(fmi3_function_names());
         elf::check_exports(&library, &needed).map_err(|e| {
@@ -199,18 +202,25 @@ fn package_into(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, S
                 model.name()
             )
         })?;
+        let platform = Platform {
+            glibc_floor: build.glibc_floor(),
+            report: &report,
+        };
         let path = fmu_path(out, model);
         write_whole(
             &path,
             &partial_path(out, model),
-            &fmu_bytes(model, &library)?,
+            &fmu_bytes(model, &library, &platform)?,
         )?;
         println!(
-            "wrote {} ({} KiB binary; needs {}; newest glibc symbol version {})",
+            "wrote {} ({} KiB binary; {}; {})",
             path.display(),
             library.len() / 1024,
-            report.needed.join(", "),
-            report.newest_glibc.as_deref().unwrap_or("none")
+            report.summary(),
+            match build.glibc_floor() {
+                Some(floor) => format!("within the glibc {floor} floor"),
+                None => "native build, no glibc floor checked".to_string(),
+            }
         );
         written.push(path);
         let fmi3 = out.join("fmi3");
@@ -220,9 +230,18 @@ fn package_into(models: &[&'static Entry], out: &Path) -> Result<Vec<PathBuf>, S
         write_whole(
             &path,
             &partial_path(&fmi3, model),
-            &fmu3_bytes(model, &library)?,
+            &fmu3_bytes(model, &library, &platform)?,
         )?;
         println!("wrote {} (FMI 3.0)", path.display());
     }
     Ok(written)
+}
+
+/// The binary's needs, refused when the build promises a glibc floor they exceed.
+fn checked_report(library: &[u8], build: &Build) -> Result<elf::Report, String> {
+    let report = elf::report(library)?;
+    if let Some(floor) = build.glibc_floor() {
+        report.check_floor(floor)?;
+    }
+    Ok(report)
 }

@@ -25,6 +25,19 @@ pub(crate) fn cargo() -> Command {
     command
 }
 
+/// `python -m pip install`, quietly.
+pub(crate) fn pip_install(python: &Path) -> Command {
+    let mut command = Command::new(python);
+    command.args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ]);
+    command
+}
+
 /// The virtual environment, rebuilt whenever `tests/requirements.txt` changes.
 pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
     let requirements = root.join("tests/requirements.txt");
@@ -50,16 +63,7 @@ pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
         "python3 -m venv",
     )?;
     run_command(
-        Command::new(&python)
-            .args([
-                "-m",
-                "pip",
-                "install",
-                "--quiet",
-                "--disable-pip-version-check",
-                "-r",
-            ])
-            .arg(&requirements),
+        pip_install(&python).arg("-r").arg(&requirements),
         "pip install -r tests/requirements.txt",
     )?;
     std::fs::write(&stamp, stamp_value).map_err(|e| e.to_string())?;
@@ -128,21 +132,30 @@ pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
         cargo().args(["test", "--workspace", "--quiet"]),
         "cargo test --workspace",
     )?;
+    let build = crate::toolchain::Build::select(false);
     let fmu_dir = target_dir().join("fmu");
     let all: Vec<&'static crate::models::Entry> = crate::models::MODELS.iter().collect();
-    crate::package::package(&all, &fmu_dir)?;
+    crate::package::package(&all, &fmu_dir, &build)?;
     let test_fmu_dir = target_dir().join("fmu-test");
     let test_models: Vec<&'static crate::models::Entry> =
         crate::models::TEST_MODELS.iter().collect();
-    crate::package::package(&test_models, &test_fmu_dir)?;
+    crate::package::package(&test_models, &test_fmu_dir, &build)?;
     let systems: Vec<&'static crate::systems::System> = crate::systems::SYSTEMS.iter().collect();
     let ssp_dir = target_dir().join("ssp");
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
     let python = python_environment(&root)?;
     crate::header_check::run(&python)?;
+    let (roots_variable, roots) = crate::old_distro::prepare()?.environment();
     let mut pytest = Command::new(&python);
+    if let Some(zig) = build.zig()? {
+        // The old-distribution test compiles its C host for glibc 2.17 with `zig cc`.
+        pytest
+            .env("ZIG", zig)
+            .env("ZIG_GLOBAL_CACHE_DIR", crate::toolchain::zig_cache());
+    }
     pytest
         .current_dir(&root)
+        .env(roots_variable, roots)
         .env("FMU_DIR", &fmu_dir)
         .env("FMU_TEST_DIR", &test_fmu_dir)
         .env("SSP_DIR", &ssp_dir)

@@ -33,6 +33,12 @@
  *   stress_host LIB GUID VRS unfreed N STEPS H
  *       N cycles of instantiate / initialize / steps / three FMU states taken (one
  *       deserialized) and never freed / free instance; prints "rss_kib WARM END".
+ *   stress_host LIB GUID VRS trajectory STEPS H [VR VALUE]
+ *       one instance, with the Real VR set to VALUE after initialization when given, steps
+ *       STEPS times and prints every value after every step as the hex bits of the double
+ *       ("STEP BITS..."): equal output means bitwise equal trajectories. A step that does
+ *       not return fmi2OK ends the run with "step I status S". Used to compare runs inside
+ *       an older Linux distribution (chroot) with runs on the build machine.
  *
  * VRS is a comma-separated list of the Real value references to read after each step.
  * The FMI types come from the standard's headers (fmpy ships them; -I that folder).
@@ -408,6 +414,35 @@ static int unfreed(long n, int steps, double h) {
     return 0;
 }
 
+static int trajectory(int steps, double h, long set_vr, double set_value) {
+    struct run r = {0, steps, h, -1, NULL, 0.0, 0};
+    fmi2Real values[MAX_VRS];
+    run_instantiate(&r);
+    if (set_vr >= 0) {
+        fmi2ValueReference vr = (fmi2ValueReference)set_vr;
+        check(fmi.set_real(r.c, &vr, 1, &set_value), "fmi2SetReal");
+    }
+    for (int i = 0; i < steps; i++) {
+        fmi2Status status = fmi.do_step(r.c, r.time, h, fmi2True);
+        if (status != fmi2OK) {
+            printf("step %d status %d\n", i, (int)status);
+            fmi.free_instance(r.c);
+            return 0;
+        }
+        r.time += h;
+        check(fmi.get_real(r.c, vrs, nvrs, values), "fmi2GetReal");
+        printf("%d", i);
+        for (size_t k = 0; k < nvrs; k++) {
+            uint64_t bits;
+            memcpy(&bits, &values[k], sizeof bits);
+            printf(" %016llx", (unsigned long long)bits);
+        }
+        printf("\n");
+    }
+    run_free(&r);
+    return 0;
+}
+
 int main(int argc, char **argv) {
     if (argc < 5) die("usage: stress_host LIB GUID VRS MODE ...");
     void *library = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
@@ -433,7 +468,7 @@ int main(int argc, char **argv) {
     fmi.deserialize_fmu_state = symbol(library, "fmi2DeSerializeFMUstate");
     fmi.get_real_status = symbol(library, "fmi2GetRealStatus");
     const char *mode = argv[4];
-    int status;
+    int status = 2; /* die() exits; clang cannot tell */
     if (!strcmp(mode, "cycles") && argc == 8)
         status = cycles(atol(argv[5]), atoi(argv[6]), atof(argv[7]));
     else if (!strcmp(mode, "threads") && argc == 9)
@@ -450,6 +485,9 @@ int main(int argc, char **argv) {
         status = unfreed(atol(argv[5]), atoi(argv[6]), atof(argv[7]));
     else if (!strcmp(mode, "noalloc") && argc == 7)
         status = noalloc(atoi(argv[5]), atof(argv[6]));
+    else if (!strcmp(mode, "trajectory") && (argc == 7 || argc == 9))
+        status = trajectory(atoi(argv[5]), atof(argv[6]), argc == 9 ? atol(argv[7]) : -1,
+                            argc == 9 ? atof(argv[8]) : 0.0);
     else
         die("unknown mode or wrong number of arguments");
     printf("unexpected_error_lines %ld\n", atomic_load(&unexpected_lines));
