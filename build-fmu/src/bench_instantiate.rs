@@ -19,8 +19,8 @@ use crate::package::{target_dir, workspace_root};
 const PAIRS: u32 = 2000;
 
 /// Runs the native host on every packaged model's library (`cargo xtask bench` packages them
-/// first, so `target/release/` holds them).
-pub fn run(python: &Path) -> Result<(), String> {
+/// first, into `release`).
+pub fn run(python: &Path, release: &Path) -> Result<(), String> {
     let root = workspace_root();
     let host = target_dir().join("instantiate_bench");
     let compiler = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
@@ -47,7 +47,7 @@ pub fn run(python: &Path) -> Result<(), String> {
     );
     println!("|---|---:|---:|---:|---:|---:|");
     for model in MODELS {
-        let library = target_dir().join("release").join(model.library_file());
+        let library = release.join(model.library_file());
         let size = std::fs::metadata(&library)
             .map_err(|e| format!("{}: {e}", library.display()))?
             .len();

@@ -77,6 +77,10 @@ pub struct PackageFmus {
     /// Where to write the .fmu files (default target/fmu).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Plain cargo for this machine's glibc instead of the glibc 2.17 build (cargo-zigbuild
+    /// and Zig, installed into target/tools/ the first time).
+    #[arg(long)]
+    pub native: bool,
 }
 
 impl PackageFmus {
@@ -128,6 +132,9 @@ fn select_systems(found: &[Option<&'static systems::System>]) -> Vec<&'static sy
 
 #[derive(Args)]
 pub struct Fuzz {
+    /// Build with AddressSanitizer on the nightly toolchain (-Zsanitizer=address).
+    #[arg(long)]
+    pub asan: bool,
     /// Seconds of fuzzing per target.
     #[arg(long, value_name = "N", default_value_t = fuzz::DEFAULT_SECONDS)]
     pub seconds: u32,
@@ -137,6 +144,14 @@ pub struct Fuzz {
 }
 
 impl Fuzz {
+    pub fn build(&self) -> fuzz::Build {
+        if self.asan {
+            fuzz::Build::AddressSanitizer
+        } else {
+            fuzz::Build::Stable
+        }
+    }
+
     pub fn selection(&self) -> Vec<&'static str> {
         let all = fuzz::TARGETS.iter().copied();
         if self.targets.is_empty() {

@@ -2,13 +2,16 @@
 //! --help` describe every command; `cli.rs` holds the argument parser, this file only runs
 //! what it parsed.
 //!
-//! - `package-fmus [--model NAME] [--out DIR]`: build every model and write its `.fmu`;
-//!   `--test-models` builds the test-only models of `tests/models/` instead.
+//! - `package-fmus [--model NAME] [--out DIR] [--native]`: build every model for glibc 2.17
+//!   (cargo-zigbuild and Zig, installed into `target/tools/` the first time) and write its
+//!   `.fmu`; `--native` builds with plain cargo for this machine's glibc; `--test-models`
+//!   builds the test-only models of `tests/models/` instead.
 //! - `update-model-descriptions`: rewrite the checked-in `modelDescription/*.xml` after an
 //!   intended interface change (a test fails while they differ from what a build generates).
 //! - `package-systems [--system NAME] [--out DIR]`: the FMUs of each closed loop, then its
 //!   SSP archive and OSP folder (`target/ssp/`).
-//! - `fuzz [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, a bounded run each.
+//! - `fuzz [--asan] [--seconds N] [TARGET...]`: the libFuzzer targets of `tests/fuzz/`, a
+//!   bounded run each (`--asan`: under AddressSanitizer, on the nightly toolchain).
 //! - `venv`: the Python environment of the tests (`target/venv`), nothing else.
 //! - `test [--update-readme] [-- PYTEST_ARGS]`: every test of the project: the crates' unit
 //!   tests, then the packaged FMUs and systems through third-party hosts in a Python virtual
@@ -31,11 +34,13 @@ mod elf;
 mod fuzz;
 mod header_check;
 mod models;
+mod old_distro;
 mod package;
 mod ssp;
 mod sweeps;
 mod systems;
 mod test_runner;
+mod toolchain;
 
 use std::process::ExitCode;
 
@@ -73,7 +78,7 @@ pub fn package_systems(
         }
     }
     let fmu_dir = package::target_dir().join("fmu");
-    package::package(&needed, &fmu_dir)?;
+    package::package(&needed, &fmu_dir, &toolchain::Build::select(false))?;
     write_systems(selected, &fmu_dir, out)
 }
 
@@ -92,14 +97,15 @@ fn run(command: Command) -> Result<(), String> {
     match command {
         Command::PackageFmus(a) => {
             let (models, out) = a.selection();
-            package::package(&models, &out).map(|_| ())
+            let build = toolchain::Build::select(a.native);
+            package::package(&models, &out, &build).map(|_| ())
         }
         Command::PackageSystems(a) => {
             let (selected, out) = a.selection();
             package_systems(&selected, &out)
         }
         Command::UpdateModelDescriptions => update_model_descriptions(),
-        Command::Fuzz(a) => fuzz::run(a.seconds, &a.selection()).map(|_| ()),
+        Command::Fuzz(a) => fuzz::run(a.seconds, &a.selection(), a.build()).map(|_| ()),
         Command::Venv => {
             let python = test_runner::python_environment(&package::workspace_root())?;
             println!("the Python environment is ready: {}", python.display());

@@ -25,6 +25,19 @@ pub(crate) fn cargo() -> Command {
     command
 }
 
+/// `python -m pip install`, quietly.
+pub(crate) fn pip_install(python: &Path) -> Command {
+    let mut command = Command::new(python);
+    command.args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ]);
+    command
+}
+
 /// The virtual environment, rebuilt whenever `tests/requirements.txt` changes.
 pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
     let requirements = root.join("tests/requirements.txt");
@@ -50,16 +63,7 @@ pub(crate) fn python_environment(root: &Path) -> Result<PathBuf, String> {
         "python3 -m venv",
     )?;
     run_command(
-        Command::new(&python)
-            .args([
-                "-m",
-                "pip",
-                "install",
-                "--quiet",
-                "--disable-pip-version-check",
-                "-r",
-            ])
-            .arg(&requirements),
+        pip_install(&python).arg("-r").arg(&requirements),
         "pip install -r tests/requirements.txt",
     )?;
     std::fs::write(&stamp, stamp_value).map_err(|e| e.to_string())?;
@@ -128,21 +132,30 @@ pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
         cargo().args(["test", "--workspace", "--quiet"]),
         "cargo test --workspace",
     )?;
+    let build = crate::toolchain::Build::select(false);
     let fmu_dir = target_dir().join("fmu");
     let all: Vec<&'static crate::models::Entry> = crate::models::MODELS.iter().collect();
-    crate::package::package(&all, &fmu_dir)?;
+    crate::package::package(&all, &fmu_dir, &build)?;
     let test_fmu_dir = target_dir().join("fmu-test");
     let test_models: Vec<&'static crate::models::Entry> =
         crate::models::TEST_MODELS.iter().collect();
-    crate::package::package(&test_models, &test_fmu_dir)?;
+    crate::package::package(&test_models, &test_fmu_dir, &build)?;
     let systems: Vec<&'static crate::systems::System> = crate::systems::SYSTEMS.iter().collect();
     let ssp_dir = target_dir().join("ssp");
     crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
     let python = python_environment(&root)?;
     crate::header_check::run(&python)?;
+    let (roots_variable, roots) = crate::old_distro::prepare()?.environment();
     let mut pytest = Command::new(&python);
+    if let Some(zig) = build.zig()? {
+        // The old-distribution test compiles its C host for glibc 2.17 with `zig cc`.
+        pytest
+            .env("ZIG", zig)
+            .env("ZIG_GLOBAL_CACHE_DIR", crate::toolchain::zig_cache());
+    }
     pytest
         .current_dir(&root)
+        .env(roots_variable, roots)
         .env("FMU_DIR", &fmu_dir)
         .env("FMU_TEST_DIR", &test_fmu_dir)
         .env("SSP_DIR", &ssp_dir)
@@ -162,16 +175,35 @@ pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
         pytest.env("README_FIGURES", mode);
     }
     run_command(&mut pytest, "pytest tests")?;
-    // A bounded fuzzing run of every target; its figures join those pytest wrote.
-    let reports = crate::fuzz::run(crate::fuzz::DEFAULT_SECONDS, crate::fuzz::TARGETS)?;
+    // A bounded fuzzing run of every target, and one under AddressSanitizer where the
+    // nightly toolchain is installed; their figures join those pytest wrote.
+    let reports = crate::fuzz::run(
+        crate::fuzz::DEFAULT_SECONDS,
+        crate::fuzz::TARGETS,
+        crate::fuzz::Build::Stable,
+    )?;
     let figures = target_dir().join("robustness-figures.md");
     let mut text = std::fs::read_to_string(&figures).unwrap_or_default();
-    text.push_str(&crate::fuzz::figures_line(&reports));
+    let mut fuzzing_lines = crate::fuzz::figures_line(&reports);
+    if crate::fuzz::nightly_available() {
+        let asan = crate::fuzz::run(
+            crate::fuzz::DEFAULT_SECONDS,
+            crate::fuzz::TARGETS,
+            crate::fuzz::Build::AddressSanitizer,
+        )?;
+        fuzzing_lines.push_str(&crate::fuzz::figures_line(&asan));
+    } else {
+        println!(
+            "SKIPPED fuzzing under AddressSanitizer: no nightly toolchain \
+             (rustup toolchain install nightly); the stable fuzzing run above has no sanitizer"
+        );
+    }
+    text.push_str(&fuzzing_lines);
     std::fs::write(&figures, text).map_err(|e| format!("{}: {e}", figures.display()))?;
     println!("robustness figures of this run: {}", figures.display());
     if update_readme {
         let fuzzing = target_dir().join("fuzzing-figures.md");
-        std::fs::write(&fuzzing, crate::fuzz::figures_line(&reports))
+        std::fs::write(&fuzzing, &fuzzing_lines)
             .map_err(|e| format!("{}: {e}", fuzzing.display()))?;
         run_command(
             Command::new(&python)

@@ -21,6 +21,7 @@ pub mod call_sequence_fmi3;
 pub mod declaration;
 pub mod derivatives;
 pub mod description;
+pub mod fenv;
 pub mod ffi;
 pub mod ffi3;
 pub mod fmi2_api;

@@ -283,6 +283,78 @@ impl<T> Marked<T> {
     }
 }
 
+/// The objects (FMU states) an instance handed to its host and the host has not freed:
+/// FMI 2.0 (§2.1.6, fmi2FreeInstance) has the FMU release every resource its functions
+/// allocated, so dropping this (with the instance) frees them, each marked freed first (a
+/// later use of a pointer whose memory was not reused yet is refused, not followed).
+pub struct HandedOut<T>(Vec<*mut Marked<T>>);
+
+impl<T> Default for HandedOut<T> {
+    fn default() -> Self {
+        HandedOut(Vec::new())
+    }
+}
+
+impl<T> HandedOut<T> {
+    /// Hands a new object to the host, kept until the host or the instance frees it.
+    pub fn hand_out(&mut self, object: Box<Marked<T>>) -> *mut std::ffi::c_void {
+        self.reclaim();
+        let raw = Box::into_raw(object);
+        self.0.push(raw);
+        raw.cast()
+    }
+
+    /// How many objects of this instance are live.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// Frees an object the host gives back: its memory at once when this instance made it;
+    /// one of another instance (of the same model) is only marked freed, and that instance
+    /// releases its memory (so that it never frees it twice).
+    ///
+    /// # Safety
+    /// `object` came from [`Marked::from_raw`] and is not used again.
+    pub unsafe fn free(&mut self, object: &mut Marked<T>) {
+        let pointer: *mut Marked<T> = object;
+        match self.0.iter().position(|&p| p == pointer) {
+            Some(i) => {
+                self.0.swap_remove(i);
+                Marked::free(object);
+            }
+            None => object.header.kind = FREED,
+        }
+    }
+
+    /// Releases the memory of objects another instance marked freed.
+    fn reclaim(&mut self) {
+        self.0.retain(|&pointer| {
+            // SAFETY: every pointer kept here is one of ours, not yet released; a host that
+            // frees it through another instance does so between this instance's calls.
+            unsafe {
+                let live = (*pointer).header.kind != FREED;
+                if !live {
+                    drop(Box::from_raw(pointer));
+                }
+                live
+            }
+        });
+    }
+}
+
+impl<T> Drop for HandedOut<T> {
+    fn drop(&mut self) {
+        for pointer in self.0.drain(..) {
+            // SAFETY: as in `reclaim`; the host cannot use these after fmi2FreeInstance.
+            unsafe { Marked::free(&mut *pointer) }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -305,6 +377,36 @@ mod tests {
         name: "OtherOscillator",
         ..<Oscillator as Variables>::DECLARATION
     };
+
+    #[test]
+    fn handed_out_objects_are_freed_with_their_instance_or_through_another() {
+        let owner = Owners::<Oscillator>::FMU_STATE;
+        unsafe {
+            let (mut own, mut other) = (HandedOut::default(), HandedOut::default());
+            let raw = own.hand_out(Marked::new(owner, None, 1u32));
+            let object = Marked::<u32>::from_raw(raw, owner).ok().expect("live");
+            other.free(object);
+            assert!(matches!(
+                Marked::<u32>::from_raw(raw, owner),
+                Err(Refusal::Freed)
+            ));
+            assert_eq!(
+                own.len(),
+                1,
+                "the memory stays with the instance that made it"
+            );
+            let second = own.hand_out(Marked::new(owner, None, 2u32));
+            assert_eq!(
+                own.len(),
+                1,
+                "the freed one is released when the next is handed out"
+            );
+            own.free(Marked::<u32>::from_raw(second, owner).ok().expect("live"));
+            assert!(own.is_empty());
+            own.hand_out(Marked::new(owner, None, 3u32));
+            drop(own); // frees the one the host kept (valgrind and ASan would see a leak)
+        }
+    }
 
     #[test]
     fn models_kinds_and_freed_objects_are_told_apart() {

@@ -398,6 +398,13 @@ pub trait Model: Variables {
     fn check_parameters(_p: &Self::Parameters<f64>) -> Result<(), String> {
         Ok(())
     }
+
+    /// Rules a state vector a host sets as a whole (`fmi2SetContinuousStates`) must meet
+    /// beyond being finite, as a message naming the states and the rule; nothing is set when
+    /// it fails. (Every value is finite when this is called.)
+    fn check_states(_x: &Self::States<f64>) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// How the runtime calls a [`Model`]: on the slices it keeps its values in (declaration
@@ -449,6 +456,11 @@ pub trait Slices: Model {
     fn slice_check_parameters(p: &[f64]) -> Result<(), String> {
         let () = Self::VIEWS_MATCH_THE_DECLARATION;
         Self::check_parameters(<Self::Parameters<f64>>::view(p))
+    }
+
+    fn slice_check_states(x: &[f64]) -> Result<(), String> {
+        let () = Self::VIEWS_MATCH_THE_DECLARATION;
+        Self::check_states(<Self::States<f64>>::view(x))
     }
 }
 

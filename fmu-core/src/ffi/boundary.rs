@@ -6,6 +6,8 @@
 use std::ffi::{CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use crate::fenv::FmuEnvironment;
+
 use crate::c_types::*;
 use crate::call_sequence::{ApiFunction, InstanceState};
 use crate::instance::{FmiError, FmiResult, Instance};
@@ -86,6 +88,8 @@ pub(crate) unsafe fn call<M: Model, F: ApiFunction>(
     function: F,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
+    // The FMU's own floating-point environment until the call returns (crate::fenv).
+    let _environment = FmuEnvironment::enter();
     let Some(component) = component::<M>(c, function.c_name()) else {
         return status(Status::Error);
     };
@@ -157,8 +161,10 @@ pub(crate) fn fail<M: Model>(instance: &mut Instance<M>, error: FmiError) -> fmi
     status(error.status)
 }
 
-/// Runs `body` with panics caught: `on_panic` when it panicked.
+/// Runs `body` with panics caught, in the FMU's floating-point environment: `on_panic` when
+/// it panicked.
 pub(crate) fn guarded<T>(body: impl FnOnce() -> T, on_panic: T) -> T {
+    let _environment = FmuEnvironment::enter();
     catch_unwind(AssertUnwindSafe(body)).unwrap_or(on_panic)
 }
 

@@ -5,15 +5,18 @@
 use super::boundary::{call, host_slice, host_slice_mut, host_value};
 use crate::c_types::*;
 use crate::call_sequence::{ApiFunction, Function};
-use crate::instance::{FmiError, FmiResult};
+use crate::instance::{FmiError, FmiResult, Instance};
 use crate::marking::{Marked, Owners};
 use crate::model::Model;
 
 /// What an `fmi2FMUstate` points to: the state in the serialized layout.
 pub type FmuState = Marked<Vec<u8>>;
 
-fn new_fmu_state<M: Model>(bytes: Vec<u8>) -> fmi2FMUstate {
-    Marked::into_raw(Marked::new(Owners::<M>::FMU_STATE, None, bytes))
+/// A new FMU state, which the instance keeps in its list until the host frees it (or
+/// fmi2FreeInstance does).
+fn new_fmu_state<M: Model>(inst: &mut Instance<M>, bytes: Vec<u8>) -> fmi2FMUstate {
+    inst.fmu_states
+        .hand_out(Marked::new(Owners::<M>::FMU_STATE, None, bytes))
 }
 
 /// The FMU state of model `M` behind a host's `fmi2FMUstate`, refusing NULL, freed and
@@ -79,7 +82,7 @@ pub(crate) unsafe fn get_fmu_state_as<M: Model, A: ApiFunction>(
         if slot.is_null() {
             let mut bytes = Vec::new();
             inst.save_fmu_state(&mut bytes);
-            *slot = new_fmu_state::<M>(bytes);
+            *slot = new_fmu_state::<M>(inst, bytes);
         } else {
             inst.save_fmu_state(&mut fmu_state_of::<M>(*slot, F)?.value);
         }
@@ -128,12 +131,12 @@ pub(crate) unsafe fn free_fmu_state_as<M: Model, A: ApiFunction>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call::<M, _>(c, F, |_| {
+    call::<M, _>(c, F, |inst| {
         let slot = state_slot(state, F)?;
         if slot.is_null() {
             return Ok(Status::Ok);
         }
-        Marked::free(fmu_state_of::<M>(*slot, F)?);
+        inst.fmu_states.free(fmu_state_of::<M>(*slot, F)?);
         *slot = std::ptr::null_mut();
         Ok(Status::Ok)
     })
@@ -192,14 +195,15 @@ pub(crate) unsafe fn serialize_fmu_state_as<M: Model, A: ApiFunction>(
 ) -> fmi2Status {
     call::<M, _>(c, F, |_| {
         let saved = fmu_state_of::<M>(state, F)?;
-        if size != saved.value.len() {
+        // A larger buffer is fine (the size of the state is in its header).
+        let length = saved.value.len();
+        if size < length {
             return Err(FmiError::error(format!(
-                "{}: size = {size} is not the size of this FMU state, {} bytes (fmi2SerializedFMUstateSize)",
+                "{}: size = {size} is less than the size of this FMU state, {length} bytes (fmi2SerializedFMUstateSize)",
                 F.c_name(),
-                saved.value.len()
             )));
         }
-        host_slice_mut(buffer.cast::<u8>(), size, F, "serializedState")?
+        host_slice_mut(buffer.cast::<u8>(), size, F, "serializedState")?[..length]
             .copy_from_slice(&saved.value);
         Ok(Status::Ok)
     })
@@ -244,7 +248,7 @@ pub(crate) unsafe fn deserialize_fmu_state_as<M: Model, A: ApiFunction>(
                 existing.value.clear();
                 existing.value.extend_from_slice(bytes);
             }
-            None => *slot = new_fmu_state::<M>(bytes.to_vec()),
+            None => *slot = new_fmu_state::<M>(inst, bytes.to_vec()),
         }
         Ok(Status::Ok)
     })

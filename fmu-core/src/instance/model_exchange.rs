@@ -5,7 +5,7 @@
 use super::{FmiError, FmiResult, Instance};
 use crate::c_types::{fmi2EventInfo, Status, FMI2_FALSE};
 use crate::call_sequence::InstanceState;
-use crate::model::Model;
+use crate::model::{Model, Slices};
 
 impl<M: Model> Instance<M> {
     /// `nx` of a state vector passed by the host must be the number of states.
@@ -72,6 +72,8 @@ impl<M: Model> Instance<M> {
                 decl.states[i].name, x[i]
             )));
         }
+        M::slice_check_states(x)
+            .map_err(|rule| FmiError::error(format!("{F}: {rule}; nothing was set")))?;
         self.values.states.copy_from_slice(x);
         self.computed_valid = false;
         Ok(Status::Ok)

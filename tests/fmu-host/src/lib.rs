@@ -54,6 +54,7 @@ macro_rules! do_step_bench {
     ($model:ty) => {
         fn main() {
             $crate::print_do_step_timings::<$model>($crate::linked_fmi2!());
+            $crate::print_environment_cost::<$model>($crate::linked_fmi2!());
         }
     };
 }
@@ -395,6 +396,56 @@ pub fn print_do_step_timings<M: Model>(api: Fmi2) {
         );
     }
 }
+
+/// What the FMU's own floating-point environment costs (`fmu_core::fenv`), as the line
+/// `FENV model ns_per_step ns_per_switch`: one `fmi2DoStep` at h = 1 ms (default solver,
+/// median of 5 runs of 10 s simulated) and, with the host's overflow, invalid and
+/// division-by-zero traps enabled, what the FMU adds to each call: reading, replacing and
+/// restoring MXCSR (a million times, averaged). With the host's environment the default one
+/// only the read remains.
+#[cfg(target_arch = "x86_64")]
+pub fn print_environment_cost<M: Model>(api: Fmi2) {
+    const H: f64 = 1e-3;
+    const STEPS: usize = 10_000;
+    const REPEATS: usize = 5;
+    // MXCSR with overflow, invalid and division by zero unmasked (a host's feenableexcept).
+    const TRAPPING: u32 = 0x1f80 & !((1 << 7) | (1 << 9) | (1 << 10));
+    const DEFAULT: u32 = 0x1f80;
+    let set_mxcsr = |value: u32| unsafe {
+        std::arch::asm!("ldmxcsr [{}]", in(reg) &value, options(nostack, preserves_flags, readonly));
+    };
+    let mut times = Vec::new();
+    for _ in 0..REPEATS {
+        let slave = initialized::<M>(
+            api,
+            Method::DEFAULT,
+            M::DECLARATION.default_experiment.tolerance,
+        );
+        let start = Instant::now();
+        for k in 0..STEPS {
+            assert_eq!(slave.do_step(k as f64 * H, H), OK, "{:?}", slave.take_log());
+        }
+        times.push(start.elapsed().as_nanos() as f64 / STEPS as f64);
+    }
+    times.sort_by(f64::total_cmp);
+    const SWITCHES: usize = 1_000_000;
+    set_mxcsr(TRAPPING);
+    let start = Instant::now();
+    for _ in 0..SWITCHES {
+        drop(std::hint::black_box(fmu_core::fenv::FmuEnvironment::enter()));
+    }
+    let switch = start.elapsed().as_nanos() as f64 / SWITCHES as f64;
+    set_mxcsr(DEFAULT);
+    println!(
+        "FENV {} {:.0} {switch:.1}",
+        M::DECLARATION.name,
+        times[REPEATS / 2]
+    );
+}
+
+/// Elsewhere the FMU does not switch environments (`fmu_core::fenv`): nothing to measure.
+#[cfg(not(target_arch = "x86_64"))]
+pub fn print_environment_cost<M: Model>(_api: Fmi2) {}
 
 /// The count in "... 1234 right-hand-side evaluations ..." of the terminate log line.
 pub fn evaluations_in(message: &str) -> Option<u64> {
