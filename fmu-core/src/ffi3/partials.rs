@@ -58,7 +58,7 @@ pub unsafe fn get_directional_derivative<M: Model>(
 
 /// `fmi3GetAdjointDerivative`: `sensitivity = J^T seed`, with `J` the Jacobian of the unknowns
 /// by the knowns: one directional derivative per known (its column of `J`), each dotted with
-/// the seed. Every argument is checked (by the first column) before anything is written.
+/// `seed` (FMI 3.0's name for the weights). Every argument is checked (by the first column) before anything is written.
 ///
 /// # Safety
 /// FMI 3.0 pointer rules.
