@@ -58,7 +58,7 @@ impl Default for InMemory {
 pub const MAGIC: [u8; 8] = *b"FMURS\0ST";
 /// The layout of the payload. Bump it whenever a field is added, removed or reordered:
 /// bytes of another version are refused, never misread.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 /// No model GUID is this long; a larger length field means garbage.
 const MAX_GUID_LENGTH: usize = 256;
 

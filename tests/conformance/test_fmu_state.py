@@ -29,6 +29,8 @@ OUTPUTS = STATES + ["kinetic_energy", "potential_energy", "energy", "tau"]
 X0 = [0.05, 0.2, -0.15, 0.1, -0.3, 0.25]
 PARAMETERS = {"m1": 1.2, "m2": 0.25, "m3": 0.15, "l2": 0.7, "l3": 0.45}
 STEP = 0.01
+# The payload layout of fmu_state.rs (`FORMAT_VERSION`): bumped with every change of its fields.
+FORMAT_VERSION = 3
 FMI2_ERROR = 3
 
 
@@ -233,7 +235,7 @@ def test_serialized_bytes_carry_magic_version_guid_and_payload_length(fmu, tmp_p
     magic, version, guid, length, payload_at = _header(serialized)
     print(f"serialized FMU state: {len(serialized)} bytes ({payload_at} of header, {length} of payload)")
     assert magic == b"FMURS\0ST"
-    assert version == 2
+    assert version == FORMAT_VERSION
     assert guid == slave.description.guid
     assert length == len(serialized) - payload_at
 
@@ -243,7 +245,7 @@ def _malformed(serialized: bytes) -> dict[str, bytes]:
     other_guid = bytearray(serialized)
     other_guid[17] = ord("0") if serialized[17] != ord("0") else ord("1")
     version = bytearray(serialized)
-    version[8:12] = struct.pack("<I", 3)
+    version[8:12] = struct.pack("<I", FORMAT_VERSION + 1)
     corrupted = bytearray(serialized)
     corrupted[payload_at + 20] ^= 0x10
     rng = np.random.default_rng(3)
@@ -308,7 +310,10 @@ def test_the_log_line_of_a_refused_buffer_says_why(fmu, tmp_path):
     assert "truncated" in reasons["truncated"]
     assert "oversized" in reasons["oversized"]
     assert "magic number" in reasons["garbage"]
-    assert "format version 3; this binary reads version 2 only" in reasons["another_format_version"]
+    assert (
+        f"format version {FORMAT_VERSION + 1}; this binary reads version {FORMAT_VERSION} only"
+        in reasons["another_format_version"]
+    )
     assert "checksum" in reasons["corrupted_payload"]
 
 

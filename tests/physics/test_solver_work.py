@@ -5,9 +5,10 @@ packaged FMUs with the default solver (``auto``) at tolerance 1e-8, communicatio
 
 - A closed loop that sets new inputs at every step (each plant under its controller's law,
   written independently in ``closed_loop_reference.py``): every step restarts where the
-  host is, and the cheapest embedded pair that meets the tolerance takes it, Bogacki-Shampine
-  3(2) at 4 evaluations (a little more where it cannot take 1 ms). The counts are pinned: a change of the step-size control, of the
-  pair choice or of what is counted shows here.
+  host is, and the cheapest embedded pair that meets the tolerance takes it, Ralston 3(2) at 3
+  evaluations (a little more where it cannot take 1 ms). The issue's goal is at most 4; the
+  counts are pinned: a change of the step-size control, of the pair choice or of what is
+  counted shows here.
 - Unchanged inputs: the error-controlled steps end past the communication points, which
   are answered from their polynomials: a small fraction of an evaluation per step.
 - Setting the inputs to the values they already have restarts nothing: bitwise the same
@@ -38,15 +39,16 @@ LOOPS = {
 }
 
 # Evaluations of the closed loops over 10 s (10 000 steps), as measured with this runtime:
-# 4 per step (the derivative where the new inputs start, then Bogacki-Shampine's two stages
-# and the derivative at the end for its error estimate); the first step (no inputs set
-# before it) is one DOP853 step past it with its polynomial, and the first step sizes take
-# an evaluation each; the manipulator's first 100 ms or so (the PD's first response to its
-# set point) take Dormand-Prince 5(4), 3 more each.
+# 3 per step (the derivative where the new inputs start, then Ralston's two stages; its error
+# estimate needs no derivative at the end, which the new inputs would make useless); the
+# first step (no inputs set before it) is one DOP853 step past it with its polynomial, and
+# the first step sizes take an evaluation each; the manipulator's first 100 ms or so (the
+# PD's first response to its set point) and a few of the quadrotor's steps take a pair of
+# more stages or two steps.
 CLOSED_LOOP_EVALUATIONS = {
-    "DoubleInvertedPendulum": 40_010,
-    "Manipulator": 40_363,
-    "Quadrotor": 40_010,
+    "DoubleInvertedPendulum": 30_011,
+    "Manipulator": 30_411,
+    "Quadrotor": 30_089,
 }
 
 
@@ -92,11 +94,12 @@ def closed_loop(instance: Instance, model: str) -> tuple[np.ndarray, int]:
 
 
 @pytest.mark.parametrize("model", list(LOOPS))
-def test_a_closed_loop_setting_inputs_every_1_ms_step_costs_4_evaluations_per_step(plant, model):
+def test_a_closed_loop_setting_inputs_every_1_ms_step_costs_3_evaluations_per_step(plant, model):
     trajectory, evaluations = closed_loop(plant(model), model)
     per_step = evaluations / STEPS
     print(f"{model}: closed loop at 1 ms, tolerance 1e-8: {evaluations} evaluations, {per_step:.4f} per fmi2DoStep")
     assert np.all(np.isfinite(trajectory))
+    assert per_step <= 4.0, f"{model}: {per_step} evaluations per step"
     assert evaluations == CLOSED_LOOP_EVALUATIONS[model], f"{model}: {evaluations}"
 
 

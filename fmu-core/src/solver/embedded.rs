@@ -1,9 +1,12 @@
 //! Explicit embedded Runge–Kutta pairs with step-size control and dense output (Hairer,
-//! Nørsett, Wanner, *Solving ODEs I*, §II.4 and §II.6): one engine for Bogacki–Shampine
-//! 3(2), Dormand–Prince 5(4) and DOP853, which differ only in their [`Tableau`].
+//! Nørsett, Wanner, *Solving ODEs I*, §II.4 and §II.6): one engine for Ralston 3(2),
+//! Bogacki–Shampine 3(2), Dormand–Prince 5(4) and DOP853, which differ only in their
+//! [`Tableau`].
 //!
 //! - First same as last: the derivative at the end of an accepted step is the first stage of
-//!   the next.
+//!   the next. Ralston 3(2)'s error estimate does not take it: a step of it that reaches the
+//!   target leaves it unknown (the caller's next step evaluates it first, or the caller when
+//!   it is read), so that a closed loop, whose host sets new inputs there, wastes nothing.
 //! - The error of a step is measured in the RMS norm of `err_i / sc_i` with
 //!   `sc_i = rtol * (nominal_i + max(|x_i|, |x_new_i|))` and accepted when at most 1.
 //! - The next step is `h * clamp(0.9 * err^(-1/(q+1)), 0.2, 10)`, not larger after a
@@ -19,12 +22,18 @@
 //!   error (a non-finite stage spreads into them); the error norm divides once per state.
 
 use super::dense::{Form, Held};
-use super::{all_finite, bs3, dop853, dopri5};
+use super::{all_finite, bs3, dop853, dopri5, PAIR_COUNT};
 use super::{Carried, Point, Rhs, SolverFailure, Statistics, MAX_INTERNAL_STEPS};
 
-/// The embedded pairs, cheapest step first: Bogacki–Shampine 3(2), Dormand–Prince 5(4) and
-/// DOP853. A method is a set of their indices; `auto` chooses among all three per step.
-pub const PAIRS: [&Tableau; 3] = [&bs3::TABLEAU, &dopri5::TABLEAU, &dop853::TABLEAU];
+/// The embedded pairs, cheapest step first: Ralston 3(2), Bogacki–Shampine 3(2),
+/// Dormand–Prince 5(4) and DOP853. A method is a set of their indices; `auto` chooses among
+/// all four per step.
+pub const PAIRS: [&Tableau; 4] = [
+    &bs3::RALSTON,
+    &bs3::TABLEAU,
+    &dopri5::TABLEAU,
+    &dop853::TABLEAU,
+];
 
 /// How much the step size a pair not chosen would propose grows per accepted step of
 /// another (up to `MAX_FACTOR` times that step): a pair that was too inaccurate once is
@@ -45,8 +54,8 @@ pub struct Tableau {
     pub dense: DenseOutput,
 }
 
-/// How a pair estimates the local error from its `s + 1` stage derivatives (the last one is
-/// the derivative at the end of the step).
+/// How a pair estimates the local error from its stage derivatives: `s + 1` of them with
+/// first same as last (the last one is the derivative at the end of the step), else `s`.
 pub enum ErrorEstimate {
     /// `err = h * sum_j e_j k_j`, the difference of the two embedded solutions.
     Embedded(&'static [f64]),
@@ -90,6 +99,27 @@ pub struct EmbeddedRk {
     old: Vec<f64>,
     /// A second accumulator of the error estimate (DOP853's 3rd-order one).
     error3: Vec<f64>,
+}
+
+impl Tableau {
+    /// Whether the error estimate takes the derivative at the end of the step (first same
+    /// as last); else the next step evaluates it at its start.
+    fn fsal(&self) -> bool {
+        match self.error {
+            ErrorEstimate::Embedded(e) => e.len() > self.b.len(),
+            ErrorEstimate::Dop853 { .. } => true,
+        }
+    }
+
+    /// Evaluations `steps` steps take from a point whose derivative is known.
+    fn evaluations(&self, steps: f64) -> f64 {
+        let stages = self.b.len() as f64;
+        if self.fsal() {
+            steps * stages
+        } else {
+            steps * stages - 1.0
+        }
+    }
 }
 
 impl EmbeddedRk {
@@ -174,14 +204,23 @@ impl EmbeddedRk {
                 return Err(SolverFailure::TooManySteps { time: at });
             }
             let s_next = if last { limit } else { at + step };
-            match self.trial(tableau, rtol, f, (at, s_next), point, statistics) {
+            // A pair without first same as last needs the derivative at the end only when a
+            // step follows it here: at the target the caller decides (a host that sets new
+            // inputs there makes it useless), and the next step evaluates it at its start.
+            let end_derivative = tableau.fsal() || s_next != target;
+            let span = (at, s_next);
+            match self.trial(tableau, rtol, f, span, end_derivative, point, statistics) {
                 Some(error) if error <= 1.0 => {
                     self.old.copy_from_slice(&point.x);
                     point.x.copy_from_slice(&self.next);
                     // First same as last: the end derivative starts the next step.
-                    point
-                        .derivative
-                        .copy_from_slice(&self.k[stages * n..(stages + 1) * n]);
+                    if end_derivative {
+                        point
+                            .derivative
+                            .copy_from_slice(&self.k[stages * n..(stages + 1) * n]);
+                    } else {
+                        point.derivative_known = false;
+                    }
                     point.at = s_next;
                     statistics.accepted_steps += 1;
                     let mut factor = if error == 0.0 {
@@ -232,14 +271,16 @@ impl EmbeddedRk {
     }
 
     /// One step from `point` to `s_next` into `self.next`, with the stage derivatives in
-    /// `self.k`. Returns the error norm, or `None` when the new state, its derivative or
-    /// the error is not finite (checked once: a non-finite stage spreads into them).
+    /// `self.k` (the derivative at the end too when `end_derivative`). Returns the error
+    /// norm, or `None` when the new state, its derivative or the error is not finite
+    /// (checked once: a non-finite stage spreads into them).
     fn trial(
         &mut self,
         tableau: &Tableau,
         rtol: f64,
         f: &mut impl Rhs,
         (at, s_next): (f64, f64),
+        end_derivative: bool,
         point: &Point,
         statistics: &mut Statistics,
     ) -> Option<f64> {
@@ -267,10 +308,12 @@ impl EmbeddedRk {
         if !all_finite(next) {
             return None;
         }
-        statistics.evaluations += 1;
-        f(s_next, next, &mut rest[..n]);
-        if !all_finite(&rest[..n]) {
-            return None;
+        if end_derivative {
+            statistics.evaluations += 1;
+            f(s_next, next, &mut rest[..n]);
+            if !all_finite(&rest[..n]) {
+                return None;
+            }
         }
         if n == 0 {
             return Some(0.0);
@@ -434,14 +477,14 @@ impl EmbeddedRk {
 /// The pair of `pairs` that takes the fewest evaluations at the step sizes `proposals`: to
 /// reach the limit `remaining` ahead when `landing` (a whole number of steps each), else per
 /// unit of time (its polynomial's evaluations included). The cheaper pair wins a tie.
-fn choose(pairs: &[usize], proposals: &[f64; 3], remaining: f64, landing: bool) -> usize {
+fn choose(pairs: &[usize], proposals: &[f64; PAIR_COUNT], remaining: f64, landing: bool) -> usize {
     let mut best = (pairs[0], f64::INFINITY);
     for &pair in pairs {
         let tableau = PAIRS[pair];
         let step = proposals[pair];
         let evaluations = tableau.b.len() as f64;
         let cost = if landing {
-            (remaining / (reach(true) * step)).ceil().max(1.0) * evaluations
+            tableau.evaluations((remaining / (reach(true) * step)).ceil().max(1.0))
         } else {
             let dense = match tableau.dense {
                 DenseOutput::Dop853 { .. } => 3.0,

@@ -1,6 +1,6 @@
-//! The integrators inside `fmi2DoStep`: Bogacki–Shampine 3(2), Dormand–Prince 5(4) and
-//! DOP853 with error control and dense output, alone or chosen per step (`auto`), and
-//! classical fixed-step Runge–Kutta 4.
+//! The integrators inside `fmi2DoStep`: Ralston 3(2), Bogacki–Shampine 3(2), Dormand–Prince
+//! 5(4) and DOP853 with error control and dense output, alone or chosen per step (`auto`),
+//! and classical fixed-step Runge–Kutta 4.
 //!
 //! An [`Integrator`] owns every work array, sized once when an instance is created, so that a
 //! step allocates nothing. An error-controlled step may end past the communication point the
@@ -112,10 +112,14 @@ pub struct Statistics {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Carried {
     /// The step size the error control proposes for the next internal step of each pair
-    /// (Bogacki–Shampine, Dormand–Prince, DOP853) [s]; 0 when none was taken yet (the first
-    /// step then chooses one from the derivatives).
-    pub next_step: [f64; 3],
+    /// (Ralston, Bogacki–Shampine, Dormand–Prince, DOP853) [s]; 0 when none was taken yet
+    /// (the first step then chooses one from the derivatives).
+    pub next_step: [f64; PAIR_COUNT],
 }
+
+/// The embedded pairs `auto` chooses from (Ralston 3(2), Bogacki–Shampine 3(2), Dormand–Prince
+/// 5(4), DOP853).
+pub const PAIR_COUNT: usize = 4;
 
 /// The right-hand side `dx/dt = f(s, x)`, written into its last argument; `s` is the time as
 /// an offset from the origin the caller chose.
@@ -138,8 +142,10 @@ pub struct Point {
 /// end past a communication point, and the points inside it are answered from the step's
 /// polynomial ([`dense`]) while nothing the derivatives depend on changes. Whatever changes
 /// (a value set, an FMU state restored, a reset) calls [`Integrator::restart`]: the next
-/// step starts afresh exactly where the caller is. Each point is evaluated once (first same
-/// as last), and no point whose derivative is not finite is accepted.
+/// step starts afresh exactly where the caller is. Each point is evaluated at most once
+/// (first same as last). A point reached by a landing Ralston step is accepted before its
+/// derivative is known (`derivative_known` false); the next step evaluates it first and
+/// fails there, without moving, when it is not finite, so no step starts from one.
 pub struct Integrator {
     embedded: EmbeddedRk,
     rk4: Rk4,
@@ -259,9 +265,9 @@ impl Integrator {
                 point.at = result.map_or_else(|failure| failure.time(), |()| target);
                 return result;
             }
-            Method::Dopri5 => &[1],
-            Method::Dop853 => &[2],
-            Method::Auto => &[0, 1, 2],
+            Method::Dopri5 => &[2],
+            Method::Dop853 => &[3],
+            Method::Auto => &[0, 1, 2, 3],
         };
         let (carried, held) = (&mut self.carried, &mut self.held);
         self.embedded.advance(

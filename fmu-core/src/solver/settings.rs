@@ -146,8 +146,9 @@ impl Method {
             Method::Auto => {
                 "The default: adaptive step size with error control; a step that must land on the next \
                  communication point (inputs were set) takes the embedded pair that needs the fewest \
-                 evaluations at the step sizes the error control proposes, Bogacki-Shampine 3(2) (3 per \
-                 step), dopri5 or dop853, and the others dop853"
+                 evaluations at the step sizes the error control proposes, Ralston 3(2) (2 per step and \
+                 1 where the next step starts: no derivative at the end of the step), Bogacki-Shampine \
+                 3(2) (3 per step), dopri5 or dop853, and the others dop853"
             }
         }
     }

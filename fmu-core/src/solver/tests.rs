@@ -127,7 +127,11 @@ fn adaptive_methods_land_exactly_on_the_end_time() {
         integrator
             .integrate(settings(method), 1e-8, &mut f, 0.1, 0.7, &mut x)
             .unwrap();
-        assert_eq!(last_time, 0.1 + 0.7, "{method:?}");
+        // The pairs with first same as last evaluate the end itself; `auto`'s Ralston 3(2)
+        // leaves the derivative at the target to the next step.
+        if method != Method::Auto {
+            assert_eq!(last_time, 0.1 + 0.7, "{method:?}");
+        }
         assert!((x[0] - 0.7).abs() < 1e-15, "{method:?}: {}", x[0]);
     }
 }
@@ -138,7 +142,7 @@ fn error_control_rejects_steps_and_still_meets_the_tolerance() {
     for method in ADAPTIVE {
         let mut integrator = Integrator::new(&[1.0, 1.0]);
         integrator.restore(Carried {
-            next_step: [5.0; 3],
+            next_step: [5.0; PAIR_COUNT],
         });
         let mut fast = |_t: f64, x: &[f64], dx: &mut [f64]| {
             dx[0] = 50.0 * x[1];
@@ -155,7 +159,7 @@ fn error_control_rejects_steps_and_still_meets_the_tolerance() {
 
 #[test]
 fn step_size_carries_over_and_the_end_derivative_starts_the_next_call() {
-    for (method, pair, stages) in [(Method::Dopri5, 1, 6), (Method::Dop853, 2, 12)] {
+    for (method, pair, stages) in [(Method::Dopri5, 2, 6), (Method::Dop853, 3, 12)] {
         let mut integrator = Integrator::new(&[1.0, 1.0]);
         let mut x = [1.0, 0.0];
         let s = settings(method);
@@ -334,6 +338,7 @@ fn reset_forgets_the_step_size_and_the_counters() {
 fn tableaus_satisfy_the_row_sum_and_first_order_conditions() {
     use embedded::ErrorEstimate;
     for (name, tableau) in [
+        ("ralston", &bs3::RALSTON),
         ("bs3", &bs3::TABLEAU),
         ("dopri5", &dopri5::TABLEAU),
         ("dop853", &dop853::TABLEAU),
@@ -357,7 +362,7 @@ fn tableaus_satisfy_the_row_sum_and_first_order_conditions() {
             ErrorEstimate::Dop853 { e5, e3 } => vec![e5, e3],
         };
         for e in estimates {
-            assert_eq!(e.len(), stages + 1, "{name}");
+            assert!(e.len() == stages + 1 || e.len() == stages, "{name}");
             assert!(
                 e.iter().sum::<f64>().abs() < 1e-14,
                 "{name}: {}",
@@ -392,6 +397,41 @@ fn the_derivative_at_the_point_reached_is_known_after_success_and_failure() {
         integrator.restart();
         assert_eq!(integrator.derivative(), None);
     }
+}
+
+/// `auto`'s landing step (Ralston 3(2)) accepts the target before its derivative is known:
+/// a host that sets new inputs there would make it useless. A derivative that is not finite
+/// there is still never used: the next step evaluates it first and fails where it is,
+/// without moving.
+#[test]
+fn a_landed_point_whose_derivative_is_not_finite_fails_the_next_step_without_moving() {
+    // x' = 1 before t = 1 and NaN from there: every stage of a step to t = 1 is finite.
+    let mut f = |t: f64, _x: &[f64], dx: &mut [f64]| dx[0] = if t < 1.0 { 1.0 } else { f64::NAN };
+    let mut integrator = Integrator::new(&[1.0]);
+    let mut x = [0.0];
+    let (target, next) = (1.0, 1.001);
+    let s = settings(Method::Auto);
+    integrator
+        .advance(s, 1e-8, &mut f, &mut x, 0.999, (target, target))
+        .unwrap();
+    assert_eq!(
+        integrator.derivative(),
+        None,
+        "accepted before its derivative is known"
+    );
+    let landed = x;
+    let evaluations = integrator.statistics().evaluations;
+    assert_eq!(
+        evaluations, 4,
+        "start, first step size, two stages: not the end"
+    );
+    let failure = integrator
+        .advance(s, 1e-8, &mut f, &mut x, target, (next, next))
+        .unwrap_err();
+    assert_eq!(failure, SolverFailure::NonFinite { time: target });
+    assert_eq!(x, landed);
+    assert!((x[0] - 0.001).abs() < 1e-15);
+    assert_eq!(integrator.derivative(), None);
 }
 
 /// A system at rest has tiny derivatives, where the starting-step heuristic falls back to
