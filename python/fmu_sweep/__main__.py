@@ -49,7 +49,7 @@ def main(argv=None) -> int:
     where.add_argument("--scheduler", help="a dask scheduler address, tcp://HOST:PORT")
     where.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
     where.add_argument("--serial", action="store_true", help="no dask: every sample in this process")
-    run.add_argument("--chunk-size", type=int, help="samples per dask task (default: about 16 tasks per worker)")
+    run.add_argument("--chunk-size", type=int, help="samples per dask task (default: shrinking chunks, about a dozen tasks for two workers)")
     run.add_argument("--resume", action="store_true", help="run only the samples missing from --out")
     run.add_argument("--skip-refused", action="store_true",
                      help="record refused samples as status 'refused' and run the rest")

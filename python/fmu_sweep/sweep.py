@@ -309,6 +309,23 @@ def _progress(total: int, enabled: bool):
     return tqdm(total=total, unit="run", disable=not enabled or total == 0, file=sys.stderr, smoothing=0.1)
 
 
+def _chunks(todo: list[int], n_workers: int, size: int | None) -> list[list[int]]:
+    """The samples in tasks: ``size`` each if given, else in shrinking chunks (guided
+    self-scheduling): each takes half a worker's share of what is left, at most 200 samples
+    and at least 1/16 of a worker's share of all, so a sweep is about a dozen tasks per
+    worker pair (dask costs the client a few ms of CPU per task, which the workers' cores
+    share) while the last tasks are short enough for the workers to finish together."""
+    if size:
+        return [todo[k : k + size] for k in range(0, len(todo), size)]
+    least = max(1, math.ceil(len(todo) / (16 * n_workers)))
+    out, k = [], 0
+    while k < len(todo):
+        take = min(200, max(least, math.ceil((len(todo) - k) / (2 * n_workers))))
+        out.append(todo[k : k + take])
+        k += take
+    return out
+
+
 def _run_distributed(target, samples, plan, todo, take, workers, scheduler, client, chunk_size) -> int:
     from distributed import Client, KilledWorker, LocalCluster, as_completed
 
@@ -333,7 +350,6 @@ def _run_distributed(target, samples, plan, todo, take, workers, scheduler, clie
         name = f"fmu-sweep-{target.digest}-{os.getpid()}-{time.time_ns()}"
         client.register_plugin(SweepPlugin(name, target, samples.columns, plan), name=name)
         n_workers = max(1, len(client.scheduler_info().get("workers", {})))
-        size = chunk_size or max(1, min(20, math.ceil(len(todo) / (n_workers * 16))))
         chunks = {}
 
         def submit(chunk, tag):
@@ -362,7 +378,7 @@ def _run_distributed(target, samples, plan, todo, take, workers, scheduler, clie
             for row in rows:
                 take(row)
 
-        for future in as_completed([submit(todo[k : k + size], "chunk") for k in range(0, len(todo), size)]):
+        for future in as_completed([submit(chunk, "chunk") for chunk in _chunks(todo, n_workers, chunk_size)]):
             collect(future)
         # The samples of tasks whose workers kept dying, each alone on the cluster: a sample
         # that was only queued beside the one that crashed runs now like any other.

@@ -23,7 +23,7 @@ import pytest
 
 import fmu_sweep
 from fmu_sweep import Plan, SampleError, Samples, parse_metric, run_sweep
-from fmu_sweep.sweep import TIMING_COLUMNS
+from fmu_sweep.sweep import TIMING_COLUMNS, _chunks
 
 import system_hosts
 from conftest import REPO_ROOT, locate_fmu
@@ -102,6 +102,18 @@ def test_a_local_cluster_with_two_workers_gives_bitwise_the_serial_results(pendu
     assert_bitwise_equal(tmp_path / "serial.parquet", tmp_path / "dask.parquet")
     ran_on = {int(w.rsplit(":", 1)[1]) for w in table(tmp_path / "dask.parquet")["worker"]}
     assert ran_on == workers, "both worker processes ran samples"
+
+
+@pytest.mark.parametrize("samples", [1, 10, 240, 800, 2000, 100_000])
+def test_default_chunks_take_every_sample_once_in_few_tasks_that_shrink(samples):
+    chunks = _chunks(list(range(samples)), 2, None)
+    assert [i for chunk in chunks for i in chunk] == list(range(samples))
+    sizes = [len(chunk) for chunk in chunks]
+    assert sizes == sorted(sizes, reverse=True) and max(sizes) <= 200
+    # about a dozen tasks for two workers until the 200-sample cap; the last ones are short
+    assert len(chunks) <= max(16, math.ceil(samples / 200) + 16)
+    assert sizes[-1] <= max(1, math.ceil(samples / 32))
+    assert _chunks(list(range(samples)), 2, 7) == [list(range(k, min(k + 7, samples))) for k in range(0, samples, 7)]
 
 
 def test_a_worker_killed_in_the_middle_of_a_sweep_loses_no_sample(pendulum_loop, cluster, tmp_path):
