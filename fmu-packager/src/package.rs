@@ -67,6 +67,7 @@ pub fn fmu_bytes(model: &Entry, library: &[u8], platform: &Platform) -> Result<V
 /// The bytes of the FMI 3.0 .fmu archive of one model: the same library, under FMI 3.0's
 /// platform folder `binaries/x86_64-linux/`.
 pub fn fmu3_bytes(model: &Entry, library: &[u8], platform: &Platform) -> Result<Vec<u8>, String> {
+    let (_, token) = (model.model_description)();
     let files: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".to_string(),
@@ -78,7 +79,7 @@ pub fn fmu3_bytes(model: &Entry, library: &[u8], platform: &Platform) -> Result<
         ),
         (
             "documentation/index.html".to_string(),
-            docs::index_html(&model.declaration, platform).into_bytes(),
+            docs::index_html_fmi3(&model.declaration, platform, &token).into_bytes(),
         ),
     ];
     zip_archive(files)

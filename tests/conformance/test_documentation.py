@@ -162,3 +162,65 @@ def test_model_sources_cite_the_exercise_not_a_seed():
     for path in sources:
         for number, line in enumerate(path.read_text().splitlines(), 1):
             assert not SEED.search(line), f"{path.relative_to(REPO_ROOT)}:{number}: {line.strip()}"
+
+
+FMI3_TYPES = ("Float32", "Float64", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64",
+              "Boolean", "String", "Binary", "Enumeration", "Clock")
+
+
+def fmi3_type(variable: ET.Element) -> str:
+    """What the FMI 3.0 page's type column says of a variable of the FMI 3.0 description."""
+    dimensions = [int(d.get("start")) for d in variable.findall("Dimension")]
+    if variable.tag == "Enumeration":
+        return f"Enumeration {variable.get('declaredType')} (Int64)"
+    return variable.tag + (f"{dimensions}" if dimensions else "")
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_the_fmi3_fmus_documentation_names_fmi3_things_and_no_fmi2_only_ones(model, tmp_path):
+    """The FMI 3.0 FMU ships its own page, from the same declaration: FMI 3.0's variables
+    (the independent time, arrays with their dimensions, FMI 3.0 types), its
+    instantiationToken, the 75 fmi3 functions and what fmi3DoStep does; no FMI 2.0 function,
+    state or scalar that FMI 3.0 has as an array element."""
+    from fmi3_ctypes import PROTOTYPES
+
+    fmi3 = locate_fmu(model).parent / "fmi3" / f"{model}.fmu"
+    with zipfile.ZipFile(fmi3) as archive:
+        html = archive.read("documentation/index.html").decode()
+        description = ET.fromstring(archive.read("modelDescription.xml"))
+    with zipfile.ZipFile(locate_fmu(model)) as archive:
+        fmi2_description = ET.fromstring(archive.read("modelDescription.xml"))
+    page = Page()
+    page.feed(html)
+    assert page.loads == []
+    assert page.headings[0] == model
+    assert f"<title>{model}: FMI 3.0 FMU</title>" in html
+
+    # One row per variable of the FMI 3.0 description, in its order, with FMI 3.0's type.
+    variables = [v for v in description.find("ModelVariables") if v.tag in FMI3_TYPES]
+    assert [row[0] for row in page.rows] == [v.get("name") for v in variables]
+    for row, variable in zip(page.rows, variables):
+        assert row[5] == variable.get("valueReference"), row
+        assert row[6] == fmi3_type(variable), row
+        if variable.get("unit"):
+            assert row[2].split(" (")[0] == variable.get("unit"), row
+        if variable.find("Dimension") is not None:
+            assert row[3].split() == (variable.get("start") or "").split(), row
+    assert page.rows[0][:2] == ["time", "independent"]
+
+    text = re.sub(r'<pre id="equations">.*?</pre>', "", html, flags=re.S)
+    token = description.get("instantiationToken")
+    assert f"<code>{token}</code>" in text
+    for name in ("fmi3DoStep", "lastSuccessfulTime", "fmi3Discard", "fmi3EnterInitializationMode", "fmi3SetInt64",
+                 "fmi3GetAdjointDerivative", "fmi3GetOutputDerivatives"):
+        assert name in text, name
+    for function in PROTOTYPES:
+        assert f" {function}(" in text, f"{function} is not among the prototypes"
+    assert "The binary exports the 75 functions of FMI 3.0" in text
+    # FMI 2.0's functions and states, and its scalars that FMI 3.0 has as array elements (the
+    # equations, the model's own text, may name those).
+    assert "fmi2" not in text and "stepFailed" not in text and "input derivatives" not in text
+    fmi3_names = {v.get("name") for v in variables}
+    scalars = {v.get("name") for v in fmi2_description.find("ModelVariables")} - fmi3_names
+    named = [name for name in scalars if re.search(rf"\b{re.escape(name)}\b", text)]
+    assert named == [], f"the FMI 3.0 page names FMI 2.0 scalars: {named}"
