@@ -122,6 +122,34 @@ impl Standard {
             Standard::Fmi3 => InstanceState::Terminated,
         }
     }
+
+    /// What a Co-Simulation step that returned `fmi2Discard`/`fmi3Discard` leaves behind. FMI
+    /// 2.0: `stepFailed` (§4.2.4), at the last accepted point (`fmi2LastSuccessfulTime`), where
+    /// the master may read values and status and terminate, but not step. FMI 3.0 has no such
+    /// state: `fmi3Discard` leaves the FMU "in the same state as before the call" (§2.2.3), and
+    /// a transition is taken only on `fmi3OK` or `fmi3Warning` (§2.3), so the instance is back
+    /// in Step Mode at the step's start, where it may step again.
+    pub fn after_discarded_step(self) -> DiscardedStep {
+        match self {
+            Standard::Fmi2 => DiscardedStep {
+                state: InstanceState::StepFailed,
+                back_to_start: false,
+            },
+            Standard::Fmi3 => DiscardedStep {
+                state: InstanceState::StepComplete,
+                back_to_start: true,
+            },
+        }
+    }
+}
+
+/// See [`Standard::after_discarded_step`].
+pub struct DiscardedStep {
+    /// The state the instance is in afterwards.
+    pub state: InstanceState,
+    /// Whether the instance goes back to the step's start even when the integrator got part
+    /// of the way (a step that reached a non-finite value always does, in both standards).
+    pub back_to_start: bool,
 }
 
 /// A function of a C API with a call-sequence table: FMI 2.0's [`Function`] or FMI 3.0's

@@ -3,9 +3,12 @@
 //! of states per function and interface says where it may be called (FMI 3.0 §3.2 for Model
 //! Exchange, §4.2 for Co-Simulation). The states are the instance's own
 //! ([`InstanceState`]), named as FMI 3.0 names them where the standards differ: Co-Simulation's
-//! Step Mode is `StepComplete` (a step never runs asynchronously), and a failed step leaves
-//! the instance in `StepFailed`, where FMI 3.0 allows what it allows after an `fmi3Discard`.
-//! FMI 3.0 has no error state: a function that returns `fmi3Error` leaves the instance in
+//! Step Mode is `StepComplete` (a step never runs asynchronously). FMI 3.0 has no state of a
+//! failed step: an `fmi3DoStep` that returns `fmi3Discard` leaves the FMU "in the same state as
+//! before the call" (§2.2.3), in Step Mode at the step's start, where everything Step Mode
+//! allows may follow, another `fmi3DoStep` too
+//! ([`crate::call_sequence::Standard::after_discarded_step`]); FMI 2.0's `stepFailed` is
+//! allowed nothing here. FMI 3.0 has no error state: a function that returns `fmi3Error` leaves the instance in
 //! Terminated (§2.3.1, super state FMU State Setable), where values may be read for
 //! diagnosis and the instance reset or freed; [`crate::ffi`]'s boundary moves it there, so
 //! the `error` bit the masks share with FMI 2.0 is never met.
@@ -32,17 +35,10 @@ const CS_ALIVE: u16 = mask(&[
     Instantiated,
     InitializationMode,
     StepComplete,
-    StepFailed,
     Terminated,
     Error,
 ]);
-const CS_READABLE: u16 = mask(&[
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-]);
+const CS_READABLE: u16 = mask(&[InitializationMode, StepComplete, Terminated, Error]);
 
 /// Where each kind of row of both tables is allowed, per interface: the two tables share
 /// these rows and differ in the states.
@@ -79,7 +75,7 @@ const CO_SIMULATION: Rows = Rows {
     readable: CS_READABLE,
     float64_writable: CS_WRITABLE,
     writable: CS_WRITABLE,
-    terminate: mask(&[StepComplete, StepFailed]),
+    terminate: StepComplete.bit(),
 };
 
 /// The mask of a row both tables have; 0 for every other function (the other interface's,
@@ -159,7 +155,7 @@ pub const fn model_exchange_mask(function: Function) -> u16 {
 pub const fn co_simulation_mask(function: Function) -> u16 {
     use Function::*;
     match function {
-        GetOutputDerivatives => mask(&[StepComplete, StepFailed, Terminated, Error]),
+        GetOutputDerivatives => mask(&[StepComplete, Terminated, Error]),
         DoStep => StepComplete.bit(),
         _ => shared_row(function, &CO_SIMULATION),
     }
@@ -257,6 +253,36 @@ mod tests {
         assert_eq!(Standard::Fmi2.state_after_error(), Error);
         assert_eq!(Standard::Fmi3.state_name(StepComplete), "Step Mode");
         assert_eq!(Standard::Fmi2.state_name(StepComplete), "stepComplete");
+    }
+
+    #[test]
+    fn step_mode_allows_what_fmi3_allows_after_a_discarded_step_and_step_failed_nothing() {
+        use crate::call_sequence::Standard;
+        use Function::*;
+        let cs = Interface::CoSimulation;
+        let after = Standard::Fmi3.after_discarded_step();
+        assert_eq!(after.state, StepComplete);
+        assert!(after.back_to_start);
+        for f in [
+            DoStep,
+            GetFloat64,
+            SetFloat64,
+            GetOutputDerivatives,
+            Terminate,
+            GetFMUState,
+            SetFMUState,
+            Reset,
+            FreeInstance,
+        ] {
+            assert!(allowed(cs, f, after.state), "{f:?}");
+        }
+        for &f in Function::ALL {
+            assert!(!allowed(cs, f, StepFailed), "{f:?} in stepFailed");
+        }
+        assert_eq!(
+            Standard::Fmi2.after_discarded_step().state,
+            InstanceState::StepFailed
+        );
     }
 
     #[test]

@@ -22,7 +22,7 @@ use crate::logging::{Category, Logger};
 use crate::marking::HandedOut;
 use crate::model::{Model, Slices};
 use crate::solver::settings::RUNTIME_REALS;
-use crate::solver::{Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
+use crate::solver::{BeforeStep, Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
 use crate::variables::{
     places, runtime_enumeration, runtime_real, setter_rule, Lookup, Phase, Place, Variable,
 };
@@ -694,7 +694,8 @@ impl<M: Model> Instance<M> {
             stop_time,
             ..
         } = self.experiment;
-        let end = time::check_step(self.time, start_time, stop_time, point, h)?;
+        let (started, before) = (self.time, self.integrator.before_step());
+        let end = time::check_step(started, start_time, stop_time, point, h)?;
         let (settings, rtol) = (self.solver, self.relative_tolerance());
         let (now, target) = (self.time - start_time, end - start_time);
         let constant_inputs = self.input_polynomials.is_constant();
@@ -746,19 +747,22 @@ impl<M: Model> Instance<M> {
             }
             None => false,
         };
+        let discarded = self.standard.after_discarded_step();
+        // FMI 3.0's instance goes back to its own time, which `point` may be off by rounding.
+        let back_to = if discarded.back_to_start {
+            started
+        } else {
+            point
+        };
         if !(all_finite(&v.states) && all_finite(&v.outputs)) {
             let bad = self.first_non_finite().unwrap_or_default();
-            self.values.states.copy_from_slice(&self.step_start);
-            self.input_polynomials.undo_step(&mut self.values.inputs);
-            self.integrator.restart();
-            self.computed_valid = false;
-            self.time = point;
-            self.state = InstanceState::StepFailed;
+            self.back_to_step_start(back_to, before, discarded.state);
             let reached = start_time + reached;
             return Err(FmiError::discard(format!(
                 "fmi2DoStep: step from t = {point} by h = {h} with solver {}: {bad} is not finite at t = {reached}; \
-                 the instance keeps the state at t = {point} (fmi2LastSuccessfulTime)",
+                 the instance keeps the state at t = {} (fmi2LastSuccessfulTime)",
                 settings.method.name(),
+                self.time,
             )));
         }
         match result {
@@ -767,20 +771,38 @@ impl<M: Model> Instance<M> {
                 Ok(Status::Ok)
             }
             Err(failure) => {
-                // Where the last accepted step ended, never before the point the step
-                // started at (offsets rounded back to times).
-                self.time = (start_time + failure.time()).max(point);
-                self.state = InstanceState::StepFailed;
-                self.integrator.restart();
+                let kept = if discarded.back_to_start {
+                    self.back_to_step_start(back_to, before, discarded.state);
+                    "is back at its state before the call"
+                } else {
+                    // Where the last accepted step ended, never before the point the step
+                    // started at (offsets rounded back to times).
+                    self.time = (start_time + failure.time()).max(point);
+                    self.state = discarded.state;
+                    self.integrator.restart();
+                    "keeps the last accepted state"
+                };
                 Err(FmiError::discard(format!(
                     "fmi2DoStep: step from t = {point} by h = {h} failed with solver {}: {}; \
-                     the instance keeps the last accepted state, at t = {} (fmi2LastSuccessfulTime)",
+                     the instance {kept}, at t = {} (fmi2LastSuccessfulTime)",
                     settings.method.name(),
                     failure.shifted(start_time),
                     self.time
                 )))
             }
         }
+    }
+
+    /// Undoes a step that failed: states and inputs as where it started, the time `time`
+    /// (the step's), the integrator as `before` it (a failed step shrinks its step sizes to
+    /// nothing); its next step starts afresh there, as after a changed input.
+    fn back_to_step_start(&mut self, time: f64, before: BeforeStep, state: InstanceState) {
+        self.values.states.copy_from_slice(&self.step_start);
+        self.input_polynomials.undo_step(&mut self.values.inputs);
+        self.integrator.undo_step(before);
+        self.computed_valid = false;
+        self.time = time;
+        self.state = state;
     }
 }
 

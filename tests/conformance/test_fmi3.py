@@ -24,8 +24,9 @@ FMUs of the same build and against finite differences:
 
 from __future__ import annotations
 
+import math
 import os
-from ctypes import byref, c_double, c_int, c_size_t, c_uint32
+from ctypes import byref, c_bool, c_double, c_int, c_size_t, c_uint32
 from pathlib import Path
 
 import fmpy
@@ -350,6 +351,94 @@ def test_fmu_state_round_trip_continues_bitwise_and_fmi2_state_bytes_are_refused
         assert "fmi3DeserializeFMUState" in s.log.text()
     finally:
         s.freeInstance()
+
+
+FMI3_DISCARD = 2
+
+
+def discarded_step(s, point: float, h: float) -> float:
+    """fmi3DoStep that must return fmi3Discard; its lastSuccessfulTime (fmpy raises before it
+    returns the out-arguments, so they are the test's own)."""
+    flags = [c_bool(True), c_bool(True), c_bool(True)]
+    last = c_double(math.nan)
+    with pytest.raises(FMICallException) as refused:
+        s.fmi3DoStep(s.component, point, h, False, *(byref(f) for f in flags), byref(last))
+    assert refused.value.status == FMI3_DISCARD
+    return last.value
+
+
+def every_value(s) -> list[float]:
+    vrs = [v.valueReference for v in s.description.modelVariables if v.type == "Float64"]
+    return s.getFloat64(vrs, n_values(s, vrs))
+
+
+# A step of the plant that takes more internal steps than the integrator does (the swinging
+# pendulum, the spinning quadrotor; the manipulator comes to rest, and then its steps grow).
+GIVEN_UP_STEP = {"DoubleInvertedPendulum": 1e5, "Quadrotor": 1e5, "Manipulator": None}
+
+
+@pytest.mark.parametrize("model", list(GIVEN_UP_STEP))
+def test_a_discarded_step_leaves_step_mode_as_before_the_call_and_the_run_goes_on(model, tmp_path):
+    """FMI 3.0 §2.2.3: fmi3Discard leaves the FMU "in the same state as before the call", and a
+    transition is taken only on fmi3OK or fmi3Warning (§2.3): after a discarded fmi3DoStep the
+    instance is in Step Mode at the step's start, and the host may read values, step again,
+    restore an FMU state or terminate."""
+    s = open3(model, tmp_path, FMU3Slave, loggingOn=True)
+    ref = open3(model, tmp_path, FMU3Slave)
+    try:
+        outputs = [v.valueReference for v in s.description.modelVariables if v.causality == "output"]
+        states = [v.derivative.valueReference for v in s.description.modelVariables if v.derivative is not None]
+        inputs = [v.valueReference for v in s.description.modelVariables if v.causality == "input"]
+        for instance in (s, ref):
+            instance.enterInitializationMode(startTime=0.0)
+            set_by_fmi2_names(instance, CASES[model].start)
+            instance.exitInitializationMode()
+            _, point = run_steps(instance, outputs, 0.0, 10)
+        saved = s.getFMUState()
+        before, states_before = every_value(s), s.getFloat64(states)
+        held = s.getFloat64(inputs)
+
+        # Inputs that overflow the integrator's first stage.
+        s.setFloat64(inputs, [1e308] * len(inputs))
+        assert discarded_step(s, point, 0.01) == point
+        assert s.getFloat64([TIME_VALUE_REFERENCE]) == [point]
+        assert s.getFloat64(states) == states_before
+        # A step the integrator gives up on part of the way (more internal steps than it
+        # takes): nothing of the part is kept.
+        s.setFloat64(inputs, held)
+        long = GIVEN_UP_STEP[model]
+        if long is not None:
+            assert discarded_step(s, point, long) == point
+        assert every_value(s) == before
+        discards = [m for status, _, m in s.log.lines if status == FMI3_DISCARD]
+        assert len(discards) == (1 if long is None else 2), discards
+        assert all(m.startswith("fmi3DoStep: ") and f"at t = {point} (lastSuccessfulTime)" in m for m in discards)
+        assert not [m for _, _, m in s.log.lines if "fmi2" in m or "stepFailed" in m]
+
+        # Stepping on: as an instance whose inputs changed and changed back at that point.
+        ref_saved = ref.getFMUState()
+        plain, _ = run_steps(ref, outputs, point, 20)
+        ref.setFMUState(ref_saved)
+        ref.setFloat64(inputs, [7.0] * len(inputs))
+        ref.setFloat64(inputs, held)
+        restarted, _ = run_steps(ref, outputs, point, 20)
+        again, _ = run_steps(s, outputs, point, 20)
+        np.testing.assert_array_equal(again, restarted)
+        # An FMU state taken before the discarded steps continues as if they never were.
+        s.setFMUState(saved)
+        restored, t = run_steps(s, outputs, point, 20)
+        np.testing.assert_array_equal(restored, plain)
+        # Terminate after a discarded step; the values stay readable, those of t.
+        s.setFloat64(inputs, [1e308] * len(inputs))
+        assert discarded_step(s, t, 0.01) == t
+        s.setFloat64(inputs, held)
+        s.terminate()
+        assert s.getFloat64(outputs, n_values(s, outputs)) == list(restored[-1])
+        s.freeFMUState(saved)
+        ref.freeFMUState(ref_saved)
+    finally:
+        s.freeInstance()
+        ref.freeInstance()
 
 
 def test_types_without_variables_scheduled_execution_and_event_mode_are_refused(tmp_path):

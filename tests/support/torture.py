@@ -120,7 +120,9 @@ class Reference:
     def huge_inputs(self) -> bool:
         """Whether an input holds 1e308, which makes the next step fail (fmi2Discard)."""
         return any(
-            self.values[v.value_reference] == HUGE_INPUT for v in self.info.of_type("Real") if v.causality == "input"
+            self.values[v.value_reference] == HUGE_INPUT
+            for v in self.info.of_type(self.VALUE_TYPE)
+            if v.causality == "input"
         )
 
     # The state of a new instance, and the type of the variables whose values are tracked.

@@ -20,7 +20,7 @@ import random
 import fmi3_standard as std3
 from fmi2_ctypes import ModelInfo, Status, c_array, real_array, vr_array
 from fmi3_ctypes import ACCESS, CO_SIMULATION, MODEL_EXCHANGE, PROTOTYPES, instantiate
-from torture import HUGE_COUNT, UNKNOWN_VR, Call, Calls, Mismatch, Reference, real_array_of
+from torture import HUGE_COUNT, HUGE_INPUT, UNKNOWN_VR, Call, Calls, Mismatch, Reference, real_array_of
 
 C_TYPES = {
     "Float32": ctypes.c_float, "Float64": ctypes.c_double, "Int8": ctypes.c_int8, "UInt8": ctypes.c_uint8,
@@ -31,11 +31,9 @@ C_TYPES = {
 
 
 class Reference3(Reference):
-    """The reference model of an FMI 3.0 instance: its state is named as FMI 3.0 names it."""
-
-    @property
-    def huge_inputs(self) -> bool:
-        return False  # the FMI 3.0 suites set no input that makes a step fail
+    """The reference model of an FMI 3.0 instance: its state is named as FMI 3.0 names it.
+    A step that returns fmi3Discard (inputs of 1e308) leaves it as it was (§2.2.3): in Step
+    Mode, at the same time, with the same values."""
 
     INITIAL_STATE = std3.INSTANTIATED
     VALUE_TYPE = "Float64"
@@ -155,8 +153,9 @@ class Calls3(Calls):
     @staticmethod
     def _may_discard_reads(ref) -> bool:
         """In Terminated after an fmi3Error before initialization, a calculated value may be
-        no number yet (a quaternion of zeros): such a read is fmi3Discard."""
-        return ref.state == std3.TERMINATED
+        no number yet (a quaternion of zeros), and inputs of 1e308 overflow derivatives and
+        outputs: such a read is fmi3Discard."""
+        return ref.huge_inputs or ref.state == std3.TERMINATED
 
     # ----- values -----------------------------------------------------------------------
 
@@ -316,6 +315,17 @@ class Calls3(Calls):
         if not_settable:
             kinds["variable not settable in this state"] = lambda: one(
                 [self.rng.choice(not_settable).value_reference], 1.0)
+        if ref.state == std3.STEP_MODE and self.inputs:
+            # Steps from here on return fmi3Discard, and the instance stays as it was.
+            def huge():
+                assignments = {v.value_reference: HUGE_INPUT for v in self.inputs}
+
+                def after(_status):
+                    ref.values.update(assignments)
+
+                return call(list(assignments), self._fill(list(assignments), HUGE_INPUT), after=after)
+
+            kinds["valid: inputs of 1e308"] = huge
         time = [v.value_reference for v in self.floats if v.causality == "independent"]
         if time:
             kinds["the independent variable (time)"] = lambda: call(time, [1.0], Status.ERROR, "named")
@@ -612,6 +622,11 @@ class Calls3(Calls):
                                    f"earlyReturn = {early} for a model without events")
                 if last != end:
                     raise Mismatch(f"fmi3DoStep: lastSuccessfulTime = {last} after a whole step to {end}")
+            elif status == Status.DISCARD and last != ref.time:
+                # Back where the step started (the reference's time: the step's point may be
+                # off it by rounding).
+                raise Mismatch(f"fmi3DoStep: lastSuccessfulTime = {last} after fmi3Discard, but the "
+                               f"instance is back at t = {ref.time}")
             if step_after is not None:
                 step_after(status)
 

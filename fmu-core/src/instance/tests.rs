@@ -617,3 +617,53 @@ fn a_step_never_ends_past_a_defined_stop_time() {
     assert_eq!(inst.integrator.point.at, 0.0105);
     assert!(inst.integrator.derivative_at(0.0105).is_some());
 }
+
+/// A step that the integrator gives up on part of the way (more internal steps than it
+/// takes), and one whose input overflows its first stage: FMI 2.0 keeps the last accepted
+/// point and refuses further steps (stepFailed); FMI 3.0 is back where the step started,
+/// bitwise, in Step Mode, and steps on as an instance that never tried.
+#[test]
+fn a_discarded_step_leaves_fmi2_in_step_failed_and_fmi3_as_before_the_call() {
+    // Undamped, the pendulum swings for ever: 100 000 internal steps reach some 1000 s.
+    let long = 1e7;
+    let undamped = |standard| {
+        let mut inst = instance(Interface::CoSimulation).for_standard(standard);
+        inst.set_real(&[1], &[0.0]).unwrap(); // c
+        inst.setup_experiment(None, 0.0, None).unwrap();
+        inst.enter_initialization_mode().unwrap();
+        inst.set_real(&[U, X1], &[0.4, 1.0]).unwrap();
+        inst.exit_initialization_mode().unwrap();
+        steps(&mut inst, 3);
+        inst
+    };
+    for standard in [Standard::Fmi2, Standard::Fmi3] {
+        let mut inst = undamped(standard);
+        let (point, before) = (inst.time, reals(&mut inst, &[U, X1, X2, Y1]));
+        refused(inst.do_step(point, long), "internal steps were needed");
+        let after = reals(&mut inst, &[U, X1, X2, Y1]);
+        match standard {
+            Standard::Fmi2 => {
+                assert_eq!(inst.state, InstanceState::StepFailed);
+                assert!(inst.time > point + 1.0, "{}", inst.time);
+                assert_ne!(after, before);
+            }
+            Standard::Fmi3 => {
+                assert_eq!(inst.state, InstanceState::StepComplete);
+                assert_eq!((inst.time, after), (point, before));
+                // Inputs that overflow: the same, and a step after it goes on as one after
+                // an input changed and changed back.
+                inst.set_real(&[U], &[1e308]).unwrap();
+                refused(inst.do_step(point, 0.05), "is not finite");
+                assert_eq!(
+                    (inst.state, inst.time),
+                    (InstanceState::StepComplete, point)
+                );
+                inst.set_real(&[U], &[0.4]).unwrap();
+                let mut never = undamped(standard);
+                never.set_real(&[U], &[7.0]).unwrap();
+                never.set_real(&[U], &[0.4]).unwrap();
+                assert_eq!(steps(&mut inst, 5), steps(&mut never, 5));
+            }
+        }
+    }
+}

@@ -117,6 +117,13 @@ pub struct Carried {
     pub next_step: [f64; 3],
 }
 
+/// See [`Integrator::before_step`].
+#[derive(Clone, Copy, Debug)]
+pub struct BeforeStep {
+    carried: Carried,
+    restarted: bool,
+}
+
 /// The right-hand side `dx/dt = f(s, x)`, written into its last argument; `s` is the time as
 /// an offset from the origin the caller chose.
 pub trait Rhs: FnMut(f64, &[f64], &mut [f64]) {}
@@ -352,6 +359,23 @@ impl Integrator {
         );
         f.reals("integrator derivative", &mut self.point.derivative);
         self.held.fields(f);
+    }
+
+    /// What undoing the next step goes back to ([`Integrator::undo_step`]).
+    pub fn before_step(&self) -> BeforeStep {
+        BeforeStep {
+            carried: self.carried,
+            restarted: self.restarted,
+        }
+    }
+
+    /// Undoes the steps since `before` (from [`Integrator::before_step`]) but for the work
+    /// counters: the step sizes proposed then (a failed step shrinks them to nothing) and
+    /// whether the step before started afresh ([`Integrator::lands`]); the next step starts
+    /// afresh where the caller is.
+    pub fn undo_step(&mut self, before: BeforeStep) {
+        self.restore(before.carried);
+        self.restarted = before.restarted;
     }
 
     /// Restores a carried step size; the next step starts afresh.
