@@ -93,6 +93,19 @@ pub fn element_references<'a>(
     Ok(Cow::Owned(elements))
 }
 
+/// The element `k` (0-based, row-major) of `array` as FMI 3.0 names it: the array's name
+/// and the element's 1-based indices, `R[2,1]`.
+pub fn element_name(array: &Placed, k: u32) -> String {
+    let dimensions = array.array.dimensions;
+    let mut indices = vec![String::new(); dimensions.len()];
+    let mut rest = k;
+    for (index, &size) in indices.iter_mut().zip(dimensions).rev() {
+        *index = (rest % size.max(1) + 1).to_string();
+        rest /= size.max(1);
+    }
+    format!("{}[{}]", array.array.name, indices.join(","))
+}
+
 /// How many scalars the FMI 3.0 value reference `vr` stands for.
 pub fn len_of(decl: &ModelDeclaration, vr: u32) -> usize {
     element_of(decl, vr).map_or(1, |(a, _)| a.len as usize)
@@ -184,6 +197,26 @@ mod tests {
             .contains("nValues = 1 but the 1 value references have 2"));
         assert_eq!(len_of(&WITH_ARRAY, 0), 2);
         WITH_ARRAY.check().unwrap();
+    }
+
+    #[test]
+    fn an_element_is_named_by_its_one_based_indices_in_row_major_order() {
+        static MATRIX: Array = Array::new("R", "R11", &[3, 3], "");
+        let matrix = Placed {
+            array: &MATRIX,
+            value_reference: 70,
+            len: 9,
+        };
+        let names: Vec<String> = (0..9).map(|k| element_name(&matrix, k)).collect();
+        assert_eq!(
+            names,
+            [
+                "R[1,1]", "R[1,2]", "R[1,3]", "R[2,1]", "R[2,2]", "R[2,3]", "R[3,1]", "R[3,2]",
+                "R[3,3]"
+            ]
+        );
+        let (vector, k) = element_of(&WITH_ARRAY, 1).unwrap();
+        assert_eq!(element_name(&vector, k), "ab[2]");
     }
 
     #[test]

@@ -546,16 +546,31 @@ impl<M: Model> Instance<M> {
         let Some((&vr, &value)) = vrs.iter().zip(out).find(|(_, v)| !v.is_finite()) else {
             return Ok(Status::Ok);
         };
-        let name = match place_of::<M>(vr) {
-            Some(place) => Variable::of(&M::DECLARATION, place).name.to_string(),
-            None => format!("value reference {vr}"),
-        };
         Err(FmiError::discard(format!(
-            "{function}: {what}{name} (value reference {vr}) = {value} is not finite at t = {} in state {}; \
+            "{function}: {what}{} = {value} is not finite at t = {} in state {}; \
              the values read are not usable",
+            self.label(vr),
             self.time,
             self.standard.state_name(self.state)
         )))
+    }
+
+    /// How a log line names the scalar `vr`: `Ixx (value reference 3)`; on an FMI 3.0
+    /// instance an array's element as FMI 3.0 declares it, by the array's name, the element's
+    /// indices and the array's value reference: `J_diagonal[1] (value reference 3)`,
+    /// `R[2,1] (value reference 70)`.
+    pub(crate) fn label(&self, vr: u32) -> String {
+        let decl = &M::DECLARATION;
+        if self.standard == Standard::Fmi3 {
+            if let Some((array, k)) = crate::arrays::element_of(decl, vr) {
+                let name = crate::arrays::element_name(&array, k);
+                return format!("{name} (value reference {})", array.value_reference);
+            }
+        }
+        match place_of::<M>(vr) {
+            Some(place) => format!("{} (value reference {vr})", Variable::of(decl, place).name),
+            None => format!("value reference {vr}"),
+        }
     }
 
     /// The variable `vr`, refused unless it is an Enumeration (Integer) variable of this FMU.
@@ -672,12 +687,7 @@ impl<M: Model> Instance<M> {
         variable
             .settable(self.state, self.interface)
             .and_then(|()| variable.check_real(value))
-            .map_err(|why| {
-                FmiError::error(format!(
-                    "fmi2SetReal: {} (value reference {vr}) {why}",
-                    variable.name
-                ))
-            })
+            .map_err(|why| FmiError::error(format!("fmi2SetReal: {} {why}", self.label(vr))))
     }
 
     /// Integrates from `point` to `point + h`.

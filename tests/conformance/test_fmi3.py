@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from ctypes import byref, c_bool, c_double, c_int, c_size_t, c_uint32
 from pathlib import Path
 
@@ -439,6 +440,40 @@ def test_a_discarded_step_leaves_step_mode_as_before_the_call_and_the_run_goes_o
     finally:
         s.freeInstance()
         ref.freeInstance()
+
+
+def test_fmi3_log_lines_name_array_elements_as_declared(tmp_path):
+    s = open3("Quadrotor", tmp_path, FMU3Slave, loggingOn=True)
+    try:
+        j = s.vr["J_diagonal"]
+        with pytest.raises(FMICallException):
+            s.setFloat64([j], [4e-3, -1.0, 8e-3])
+        assert f"fmi3SetFloat64: J_diagonal[2] (value reference {j}) = -1 is refused: it must be > 0" in s.log.text()
+        s.reset()  # an fmi3Error left it Terminated
+        s.enterInitializationMode(startTime=0.0)
+        s.exitInitializationMode()
+        r = s.vr["R"]
+        derivatives = [v.valueReference for v in s.description.modelVariables if v.derivative is not None]
+        # R is an output, no known: its first element is named.
+        seed, sensitivity = (c_double * 9)(*[1.0] * 9), (c_double * len(derivatives))()
+        with pytest.raises(FMICallException):
+            s.fmi3GetDirectionalDerivative(s.component, (c_uint32 * len(derivatives))(*derivatives), len(derivatives),
+                                           (c_uint32 * 1)(r), 1, seed, 9, sensitivity, len(derivatives))
+        assert f"fmi3GetDirectionalDerivative: R[1,1] (value reference {r}) is not a known" in s.log.text()
+        # The adjoint's seed over R's elements: a NaN at the fifth, R[2,2].
+        seed = (c_double * 9)(*([0.0] * 4 + [math.nan] + [0.0] * 4))
+        knowns = [s.vr["F1"]]
+        s.reset()
+        s.enterInitializationMode(startTime=0.0)
+        s.exitInitializationMode()
+        with pytest.raises(FMICallException):
+            s.fmi3GetAdjointDerivative(s.component, (c_uint32 * 1)(r), 1, (c_uint32 * 1)(*knowns), 1, seed, 9,
+                                       (c_double * 1)(), 1)
+        assert f"fmi3GetAdjointDerivative: seed[4] = NaN for R[2,2] (value reference {r}) must be finite" in s.log.text()
+        lines = [m for _, _, m in s.log.lines]
+        assert not [m for m in lines if re.search(r"\b(Iyy|R\d\d)\b", m)], lines
+    finally:
+        s.freeInstance()
 
 
 def test_types_without_variables_scheduled_execution_and_event_mode_are_refused(tmp_path):

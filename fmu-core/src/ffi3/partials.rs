@@ -73,8 +73,8 @@ pub unsafe fn get_adjoint_derivative<M: Model>(
         let knowns = &*elements::<M>(F, knowns, ("nSensitivity", n_sensitivity))?;
         if let Some((i, s)) = seed.iter().enumerate().find(|(_, s)| !s.is_finite()) {
             return Err(FmiError::error(format!(
-                "fmi3GetAdjointDerivative: seed[{i}] = {s} for value reference {} must be finite",
-                unknowns[i]
+                "fmi3GetAdjointDerivative: seed[{i}] = {s} for {} must be finite",
+                inst.label(unknowns[i])
             )));
         }
         let mut column = vec![0.0; unknowns.len()];

@@ -6,6 +6,7 @@
 
 use super::{place_of, FmiError, FmiResult, Instance};
 use crate::c_types::Status;
+use crate::call_sequence::Standard;
 use crate::declaration::Slot;
 use crate::derivatives::{Duals, MAX_DERIVATIVE_ORDER};
 use crate::model::Model;
@@ -23,6 +24,12 @@ impl<M: Model> Instance<M> {
         let variable = Variable::of(&M::DECLARATION, self.place(function, vr)?);
         match variable.slot() {
             Some(slot) if (role.accepts)(&variable, Phase::of(self.state)) => Ok(slot),
+            // FMI 3.0's argument names differ, and an array's element is named as declared.
+            _ if self.standard == Standard::Fmi3 => Err(FmiError::error(format!(
+                "{function}: {} is not {}",
+                self.label(vr),
+                role.name
+            ))),
             _ => Err(FmiError::error(format!(
                 "{function}: {argument} {vr} ({}) is not {}",
                 variable.name, role.name
@@ -45,11 +52,11 @@ impl<M: Model> Instance<M> {
         const F: &str = "fmi2GetDirectionalDerivative";
         let decl = &M::DECLARATION;
         for (&vr, &seed) in knowns.iter().zip(seeds) {
-            let slot = self.slot_in_role(F, "vKnown_ref", vr, &KNOWN)?;
+            self.slot_in_role(F, "vKnown_ref", vr, &KNOWN)?;
             if !seed.is_finite() {
                 return Err(FmiError::error(format!(
-                    "{F}: dvKnown = {seed} for {} (value reference {vr}) must be finite",
-                    decl.name_of(slot)
+                    "{F}: dvKnown = {seed} for {} must be finite",
+                    self.label(vr)
                 )));
             }
         }
