@@ -293,7 +293,8 @@ impl InputPolynomials {
 
     /// Whether no input derivative is set: the inputs are constant over a step.
     pub fn is_constant(&self) -> bool {
-        self.derivatives.iter().flatten().all(|d| *d == 0.0)
+        let [first, second] = &self.derivatives;
+        first.iter().all(|d| *d == 0.0) && second.iter().all(|d| *d == 0.0)
     }
 
     /// The inputs `s` seconds after the expansion point, where they are `values`.

@@ -22,7 +22,7 @@ use crate::logging::{Category, Logger};
 use crate::marking::HandedOut;
 use crate::model::{Model, Slices};
 use crate::solver::settings::RUNTIME_REALS;
-use crate::solver::{BeforeStep, Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
+use crate::solver::{all_finite, BeforeStep, Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
 use crate::variables::{
     places, runtime_enumeration, runtime_real, setter_rule, Lookup, Phase, Place, Variable,
 };
@@ -814,10 +814,6 @@ impl<M: Model> Instance<M> {
         self.time = time;
         self.state = state;
     }
-}
-
-fn all_finite(values: &[f64]) -> bool {
-    values.iter().all(|v| v.is_finite())
 }
 
 #[cfg(test)]

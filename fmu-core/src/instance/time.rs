@@ -29,6 +29,26 @@ pub fn rounding(scale: f64) -> f64 {
 /// Checks a step request of `fmi2DoStep` from `point` by `h` against the instance's `time`,
 /// its experiment's start and optional stop time. Returns the end of the step, `point + h`.
 pub fn check_step(time: f64, start: f64, stop: Option<f64>, point: f64, h: f64) -> FmiResult<f64> {
+    // The usual request, which every check of `check_step_fully` accepts: from the FMU's
+    // time (within less rounding than they allow), by a positive step that advances time
+    // and ends before any stop time.
+    let end = point + h;
+    let close = (point - time).abs() <= POINT_ROUNDINGS * rounding(time.abs().max(h));
+    if close && h > 0.0 && end.is_finite() && end > point && stop.is_none_or(|s| end <= s) {
+        return Ok(end);
+    }
+    check_step_fully(time, start, stop, point, h)
+}
+
+/// [`check_step`] without its fast path: every rule, with the message of the first broken.
+fn check_step_fully(
+    time: f64,
+    start: f64,
+    stop: Option<f64>,
+    point: f64,
+    h: f64,
+) -> FmiResult<f64> {
+    let end = point + h;
     if !(h > 0.0 && h.is_finite()) {
         return Err(FmiError::error(format!(
             "fmi2DoStep: communicationStepSize = {h} must be finite and > 0"
@@ -48,7 +68,6 @@ pub fn check_step(time: f64, start: f64, stop: Option<f64>, point: f64, h: f64) 
             point - time
         )));
     }
-    let end = point + h;
     if !end.is_finite() {
         return Err(FmiError::error(format!(
             "fmi2DoStep: a step of h = {h:e} from t = {point:e} ends at {end}, not a finite time"
@@ -110,6 +129,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_fast_path_answers_as_the_full_checks_do() {
+        let u = f64::EPSILON;
+        let mut cases = 0;
+        for time in [0.0f64, 1e-3, 0.5, 10.0, -1e6, 1.7e9, 1e12] {
+            for h in [
+                1e-3,
+                0.01,
+                1.0,
+                1e-20,
+                0.0,
+                -1e-3,
+                f64::INFINITY,
+                f64::NAN,
+                1e308,
+            ] {
+                for offset in [0.0, u, -4.0 * u, 8.0 * u, 9.0 * u, 1e-9, -1e-3] {
+                    let point = time + offset * time.abs().max(h.abs().min(1.0));
+                    for stop in [None, Some(time + h), Some(time + 0.5 * h), Some(time)] {
+                        let fast = check_step(time, 0.0, stop, point, h);
+                        let full = check_step_fully(time, 0.0, stop, point, h);
+                        match (&fast, &full) {
+                            (Ok(a), Ok(b)) => assert_eq!(a.to_bits(), b.to_bits()),
+                            (Err(a), Err(b)) => assert_eq!(a.message, b.message),
+                            _ => panic!("{time} {point} {h} {stop:?}: {fast:?} / {full:?}"),
+                        }
+                        cases += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(cases, 7 * 9 * 7 * 4);
     }
 
     #[test]

@@ -84,6 +84,17 @@ pub enum DenseOutput {
 const SAFETY: f64 = 0.9;
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
+/// `GROWTH_BOUND[p] = (SAFETY / MAX_FACTOR)^p`: at an error up to it, `SAFETY *
+/// error^(-1/p)` is at least `MAX_FACTOR`.
+const GROWTH_BOUND: [f64; 9] = {
+    let mut bound = [1.0; 9];
+    let mut p = 1;
+    while p < bound.len() {
+        bound[p] = bound[p - 1] * (SAFETY / MAX_FACTOR);
+        p += 1;
+    }
+    bound
+};
 /// Rows of stage derivatives: DOP853's 12 stages, the end derivative and its 3 dense stages.
 const MAX_ROWS: usize = 16;
 
@@ -95,13 +106,31 @@ pub struct EmbeddedRk {
     k: Vec<f64>,
     stage: Vec<f64>,
     next: Vec<f64>,
-    /// The state at the start of the last accepted step.
+    /// The state at the start of the last accepted step, when it has a polynomial.
     old: Vec<f64>,
     /// A second accumulator of the error estimate (DOP853's 3rd-order one).
     error3: Vec<f64>,
 }
 
 impl Tableau {
+    /// The controller's factor `SAFETY * error^(-1/(q+1))`, not above `MAX_FACTOR`: no root
+    /// is taken where the bound applies (steps far shorter than the error allows), and no
+    /// `powf` for the pairs `auto` takes most (a cube root for the 3rd-order pairs, three
+    /// square roots for DOP853's eighth root).
+    #[inline]
+    fn growth(&self, error: f64) -> f64 {
+        let order = self.error_order + 1;
+        if error <= GROWTH_BOUND[order as usize] {
+            return MAX_FACTOR;
+        }
+        let root = match order {
+            3 => error.cbrt(),
+            8 => error.sqrt().sqrt().sqrt(),
+            _ => error.powf(1.0 / order as f64),
+        };
+        (SAFETY / root).min(MAX_FACTOR)
+    }
+
     /// Whether the error estimate takes the derivative at the end of the step (first same
     /// as last); else the next step evaluates it at its start.
     fn fsal(&self) -> bool {
@@ -185,7 +214,6 @@ impl EmbeddedRk {
             let pair = choose(pairs, &carried.next_step, remaining, landing);
             let tableau = PAIRS[pair];
             let stages = tableau.b.len();
-            let exponent = -1.0 / (tableau.error_order as f64 + 1.0);
             let proposed = carried.next_step[pair];
             let last = proposed * reach(landing) >= remaining;
             let step = if last { remaining } else { proposed };
@@ -211,8 +239,8 @@ impl EmbeddedRk {
             let span = (at, s_next);
             match self.trial(tableau, rtol, f, span, end_derivative, point, statistics) {
                 Some(error) if error <= 1.0 => {
-                    self.old.copy_from_slice(&point.x);
-                    point.x.copy_from_slice(&self.next);
+                    // The new state in, the old one to `next` (no copies).
+                    std::mem::swap(&mut point.x, &mut self.next);
                     // First same as last: the end derivative starts the next step.
                     if end_derivative {
                         point
@@ -223,11 +251,7 @@ impl EmbeddedRk {
                     }
                     point.at = s_next;
                     statistics.accepted_steps += 1;
-                    let mut factor = if error == 0.0 {
-                        MAX_FACTOR
-                    } else {
-                        (SAFETY * error.powf(exponent)).min(MAX_FACTOR)
-                    };
+                    let mut factor = tableau.growth(error);
                     if rejected == Some(pair) {
                         factor = factor.min(1.0);
                     }
@@ -249,6 +273,7 @@ impl EmbeddedRk {
                     if s_next >= target {
                         held.clear();
                         if s_next > target {
+                            std::mem::swap(&mut self.old, &mut self.next);
                             self.dense(tableau, f, (at, s_next), point, statistics, held);
                         }
                         return Ok(());
@@ -259,7 +284,7 @@ impl EmbeddedRk {
                 trial => {
                     statistics.rejected_steps += 1;
                     let factor = match trial {
-                        Some(error) => (SAFETY * error.powf(exponent)).max(MIN_FACTOR),
+                        Some(error) => tableau.growth(error).max(MIN_FACTOR),
                         None => MIN_FACTOR,
                     };
                     carried.next_step[pair] = step * factor;
@@ -477,20 +502,37 @@ impl EmbeddedRk {
 /// The pair of `pairs` that takes the fewest evaluations at the step sizes `proposals`: to
 /// reach the limit `remaining` ahead when `landing` (a whole number of steps each), else per
 /// unit of time (its polynomial's evaluations included). The cheaper pair wins a tie.
+/// `pairs` are in the order of [`PAIRS`], fewest evaluations per step first, so when landing
+/// the first pair that reaches the limit in one step ends the search: none after it is
+/// cheaper (in a closed loop the first pair does, and nothing is divided or rounded).
+#[inline]
 fn choose(pairs: &[usize], proposals: &[f64; PAIR_COUNT], remaining: f64, landing: bool) -> usize {
+    let first = pairs[0];
+    if pairs.len() == 1 || landing && reach(true) * proposals[first] >= remaining {
+        return first;
+    }
     let mut best = (pairs[0], f64::INFINITY);
     for &pair in pairs {
         let tableau = PAIRS[pair];
         let step = proposals[pair];
-        let evaluations = tableau.b.len() as f64;
         let cost = if landing {
-            tableau.evaluations((remaining / (reach(true) * step)).ceil().max(1.0))
+            let reaches = reach(true) * step >= remaining;
+            let steps = if reaches {
+                1.0
+            } else {
+                (remaining / (reach(true) * step)).ceil()
+            };
+            let cost = tableau.evaluations(steps);
+            if reaches {
+                return if cost < best.1 { pair } else { best.0 };
+            }
+            cost
         } else {
             let dense = match tableau.dense {
                 DenseOutput::Dop853 { .. } => 3.0,
                 DenseOutput::Powers(_) => 0.0,
             };
-            (evaluations + dense) / step.min(remaining)
+            (tableau.b.len() as f64 + dense) / step.min(remaining)
         };
         if cost < best.1 {
             best = (pair, cost);
@@ -517,36 +559,35 @@ fn scaled_rms(values: impl Iterator<Item = f64>, scale: &[f64]) -> f64 {
     (sum / scale.len() as f64).sqrt()
 }
 
-/// `out = sum_j weights_j k_j` over the first `weights.len()` rows of `k` (zero weights
-/// skipped): one pass over `out` per non-zero weight.
+/// `out = sum_j weights_j k_j` over the first `weights.len()` (> 0) rows of `k`: one pass
+/// over `out` per weight, the zero ones skipped after the first. Row 0, the derivative at
+/// the start of the step, is always finite, so its product is one even for a zero weight.
+/// Plain index loops over rows of exactly `out.len()`: a few states, no iterator set-up.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
 fn weighted(out: &mut [f64], weights: &[f64], k: &[f64]) {
     let n = out.len();
-    let mut first = true;
-    for (j, &w) in weights.iter().enumerate() {
-        if w == 0.0 {
-            continue;
-        }
-        let kj = &k[j * n..(j + 1) * n];
-        if first {
-            for (o, kv) in out.iter_mut().zip(kj) {
-                *o = w * kv;
-            }
-            first = false;
-        } else {
-            for (o, kv) in out.iter_mut().zip(kj) {
-                *o += w * kv;
-            }
-        }
+    let row = &k[..n];
+    for i in 0..n {
+        out[i] = weights[0] * row[i];
     }
-    if first {
-        out.fill(0.0);
+    for (j, &w) in weights.iter().enumerate().skip(1) {
+        if w != 0.0 {
+            let row = &k[j * n..j * n + n];
+            for i in 0..n {
+                out[i] += w * row[i];
+            }
+        }
     }
 }
 
 /// `out = x + dt * sum_j weights_j k_j` over the first `weights.len()` rows of `k`.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
 fn combine(out: &mut [f64], x: &[f64], dt: f64, weights: &[f64], k: &[f64]) {
     weighted(out, weights, k);
-    for (o, xi) in out.iter_mut().zip(x) {
-        *o = xi + dt * *o;
+    let x = &x[..out.len()];
+    for i in 0..out.len() {
+        out[i] = x[i] + dt * out[i];
     }
 }

@@ -417,8 +417,10 @@ fn axpy(out: &mut [f64], x: &[f64], a: f64, k: &[f64]) {
     }
 }
 
-fn all_finite(values: &[f64]) -> bool {
-    values.iter().all(|v| v.is_finite())
+/// Whether every value is finite: `v * 0` is NaN exactly for an infinite or NaN `v`, and a
+/// sum with a NaN is NaN (one pass without a branch per value).
+pub(crate) fn all_finite(values: &[f64]) -> bool {
+    !values.iter().fold(0.0, |sum, v| sum + v * 0.0).is_nan()
 }
 
 #[cfg(test)]
