@@ -81,6 +81,8 @@ pub enum DenseOutput {
     },
 }
 
+/// No pair (an index of [`PAIRS`] that none has).
+const NONE: usize = usize::MAX;
 const SAFETY: f64 = 0.9;
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
@@ -205,8 +207,10 @@ impl EmbeddedRk {
             &pairs[pairs.len() - 1..]
         };
         let mut attempts = 0u64;
-        // The pair whose last trial was refused.
-        let mut rejected = None;
+        // The pair whose last trial was refused, or NONE: an index, not an Option, whose
+        // undefined payload the optimizer may compare before its tag (valgrind's memcheck
+        // reports that as a jump on an uninitialised value).
+        let mut rejected = NONE;
         let mut last_trial_non_finite = false;
         loop {
             let at = point.at;
@@ -252,7 +256,7 @@ impl EmbeddedRk {
                     point.at = s_next;
                     statistics.accepted_steps += 1;
                     let mut factor = tableau.growth(error);
-                    if rejected == Some(pair) {
+                    if rejected == pair {
                         factor = factor.min(1.0);
                     }
                     let next_proposal = step * factor;
@@ -278,7 +282,7 @@ impl EmbeddedRk {
                         }
                         return Ok(());
                     }
-                    rejected = None;
+                    rejected = NONE;
                     last_trial_non_finite = false;
                 }
                 trial => {
@@ -288,7 +292,7 @@ impl EmbeddedRk {
                         None => MIN_FACTOR,
                     };
                     carried.next_step[pair] = step * factor;
-                    rejected = Some(pair);
+                    rejected = pair;
                     last_trial_non_finite = trial.is_none();
                 }
             }
