@@ -16,6 +16,10 @@ packaged FMU's library with dlopen as a simulator does.
 - With floating-point traps enabled by the host (feenableexcept), an overflowing step
   (inputs of 1e308) returns fmi2Discard instead of killing the host with SIGFPE, and the
   host's traps are enabled again when the call returns.
+- The cycles, the 8 threads (also under helgrind), the hand-off, the allocation count and
+  the unfreed FMU states run on the FMI 3.0 FMUs too, through the same host with ``--fmi3``
+  (the same library's fmi3 functions; memcheck of FMI 3.0's other functions is
+  ``test_torture_fmi3.py``'s): their rows are "<Model> (FMI 3.0)".
 - 10^7 steps of 1 ms of the unforced DoubleInvertedPendulum with the time accumulated by
   the host (t += h): fmi2LastSuccessfulTime is the host's time bitwise, and the energy stays
   within the bound of the 10 s test (tests/physics/test_lagrangian_theory.py).
@@ -33,10 +37,11 @@ import pytest
 
 import hosts
 from conftest import packaged_models
-from packaged import load
+from packaged import load, load_fmi3
 from robustness_figures import FIGURES
 
 MODELS = packaged_models()
+STANDARDS = ("FMI 2.0", "FMI 3.0")
 HOST_SOURCE = Path(__file__).parent / "c_host" / "stress_host.c"
 CYCLES = 10_000
 RSS_LIMIT_KIB = 1024
@@ -73,10 +78,22 @@ def counting_host(tmp_path_factory) -> Path:
     return compile_host(tmp_path_factory.mktemp("c_host") / "stress_host_alloc", "-rdynamic", "-DCOUNT_ALLOCATIONS")
 
 
-def arguments(model: str) -> list[str]:
+def arguments(model: str, standard: str = "FMI 2.0") -> list[str]:
+    """The host's arguments up to the mode: the library, its GUID or token, the values to read
+    (FMI 3.0: every Float64 variable but time, an array of N elements as VRxN)."""
+    if standard == "FMI 3.0":
+        info, _ = load_fmi3(model)
+        vrs = ",".join(f"{v.value_reference}x{v.size}" if getattr(v, "size", 1) > 1 else str(v.value_reference)
+                       for v in info.of_type("Float64") if v.causality != "independent")
+        return ["--fmi3", str(info.library), info.guid, vrs]
     info, _ = load(model)
     vrs = ",".join(str(v.value_reference) for v in info.of_type("Real"))
     return [str(info.library), info.guid, vrs]
+
+
+def row(model: str, standard: str) -> str:
+    """The model's row of the measured table."""
+    return model if standard == "FMI 2.0" else f"{model} (FMI 3.0)"
 
 
 def first_input(model: str) -> str:
@@ -100,11 +117,12 @@ def step_size(model: str) -> str:
     return repr(load(model)[0].step_size)
 
 
+@pytest.mark.parametrize("standard", STANDARDS)
 @pytest.mark.parametrize("model", MODELS)
-def test_10000_cycles_grow_the_resident_set_by_less_than_1_mib(host, model):
-    report = run([str(host), *arguments(model), "cycles", str(CYCLES), "10", step_size(model)])
+def test_10000_cycles_grow_the_resident_set_by_less_than_1_mib(host, model, standard):
+    report = run([str(host), *arguments(model, standard), "cycles", str(CYCLES), "10", step_size(model)])
     warm, end = map(int, report["rss_kib"])
-    FIGURES.measure(model, "RSS growth, 10 000 cycles", f"{end - warm} KiB")
+    FIGURES.measure(row(model, standard), "RSS growth, 10 000 cycles", f"{end - warm} KiB")
     assert end - warm < RSS_LIMIT_KIB, f"resident set grew from {warm} KiB to {end} KiB"
     assert report["error_lines"] == [str(2 * CYCLES)], "each provoked error gives exactly one line"
 
@@ -123,48 +141,55 @@ def test_valgrind_memcheck_finds_no_error_and_no_definite_leak(host, model, mode
     FIGURES.measure(model, "valgrind memcheck", "0 errors, 0 bytes definitely lost (cycles, hand-off, 2 threads)")
 
 
+@pytest.mark.parametrize("standard", STANDARDS)
 @pytest.mark.parametrize("model", MODELS)
-def test_8_threads_stepping_at_once_give_bitwise_the_trajectories_of_one_thread(host, model):
-    report = run([str(host), *arguments(model), "threads", str(THREADS), str(STEPS), step_size(model), first_input(model)])
+def test_8_threads_stepping_at_once_give_bitwise_the_trajectories_of_one_thread(host, model, standard):
+    report = run([str(host), *arguments(model, standard), "threads", str(THREADS), str(STEPS), step_size(model),
+                  first_input(model)])
     assert report["mismatches"] == ["0"]
     if first_input(model) != "-":
         # Each thread has its own input, so a mix-up between instances would show.
         assert report["distinct_trajectories"] == [str(THREADS)]
-    FIGURES.measure(model, "8 threads stepping at once", f"{STEPS:,} steps each, bitwise equal to one thread")
+    FIGURES.measure(row(model, standard), "8 threads stepping at once",
+                    f"{STEPS:,} steps each, bitwise equal to one thread")
 
 
+@pytest.mark.parametrize("standard", STANDARDS)
 @pytest.mark.parametrize("model", MODELS)
-def test_an_instance_created_stepped_and_freed_on_three_threads_works(host, model):
-    assert run([str(host), *arguments(model), "handoff", "500", step_size(model)])["mismatches"] == ["0"]
+def test_an_instance_created_stepped_and_freed_on_three_threads_works(host, model, standard):
+    assert run([str(host), *arguments(model, standard), "handoff", "500", step_size(model)])["mismatches"] == ["0"]
 
 
+@pytest.mark.parametrize("standard", STANDARDS)
 @pytest.mark.parametrize("model", MODELS)
-def test_do_step_allocates_no_heap_memory(counting_host, model):
-    report = run([str(counting_host), *arguments(model), "noalloc", "1000", step_size(model)])
+def test_do_step_allocates_no_heap_memory(counting_host, model, standard):
+    report = run([str(counting_host), *arguments(model, standard), "noalloc", "1000", step_size(model)])
     assert int(report["allocations_in_instantiate"][0]) > 0, "the counting wrappers are not reached"
     assert report["allocations_in_do_step"] == ["0"]
-    FIGURES.measure(model, "heap allocations in 1 000 fmi2DoStep", report["allocations_in_do_step"][0])
+    FIGURES.measure(row(model, standard), "heap allocations in 1 000 steps", report["allocations_in_do_step"][0])
 
 
-def test_8_threads_under_helgrind_show_no_data_race():
-    """Once in the suite (helgrind is slow): the pendulum, whose threads each have their own input."""
+@pytest.mark.parametrize("standard", STANDARDS)
+def test_8_threads_under_helgrind_show_no_data_race(standard):
+    """Once per standard (helgrind is slow): the pendulum, whose threads each have their own input."""
     model = "DoubleInvertedPendulum"
     if model not in MODELS:
         pytest.skip(f"{model} is not among the packaged models")
     hosts.require_tool("valgrind", "valgrind")
-    command = ["valgrind", "--tool=helgrind", "--error-exitcode=99", str(host_binary()), *arguments(model),
+    command = ["valgrind", "--tool=helgrind", "--error-exitcode=99", str(host_binary()), *arguments(model, standard),
                "threads", str(THREADS), "50", step_size(model), first_input(model)]
     assert run(command, timeout=600)["mismatches"] == ["0"]
-    FIGURES.measure(model, "8 threads under helgrind", "0 races, 0 lock-order errors")
+    FIGURES.measure(row(model, standard), "8 threads under helgrind", "0 races, 0 lock-order errors")
 
 
+@pytest.mark.parametrize("standard", STANDARDS)
 @pytest.mark.parametrize("model", MODELS)
-def test_fmu_states_the_host_never_frees_go_with_the_instance(host, model):
-    report = run([str(host), *arguments(model), "unfreed", str(CYCLES), "10", step_size(model)])
+def test_fmu_states_the_host_never_frees_go_with_the_instance(host, model, standard):
+    report = run([str(host), *arguments(model, standard), "unfreed", str(CYCLES), "10", step_size(model)])
     warm, end = map(int, report["rss_kib"])
-    FIGURES.measure(model, "unfreed FMU states, 10 000 cycles", f"RSS +{end - warm} KiB")
+    FIGURES.measure(row(model, standard), "unfreed FMU states, 10 000 cycles", f"RSS +{end - warm} KiB")
     assert end - warm < RSS_LIMIT_KIB, f"resident set grew from {warm} KiB to {end} KiB"
-    run(valgrind(str(host), *arguments(model), "unfreed", "20", "10", step_size(model)), timeout=600)
+    run(valgrind(str(host), *arguments(model, standard), "unfreed", "20", "10", step_size(model)), timeout=600)
 
 
 @pytest.mark.parametrize("model", MODELS)

@@ -22,7 +22,7 @@ class Figures:
         "RSS growth, 10 000 cycles",
         "valgrind memcheck",
         "8 threads stepping at once",
-        "heap allocations in 1 000 fmi2DoStep",
+        "heap allocations in 1 000 steps",
         "unfreed FMU states, 10 000 cycles",
         "overflow under the host's FP traps",
         "8 threads under helgrind",
@@ -58,7 +58,7 @@ class Figures:
 
 
 FIGURES = Figures()  # FMI 2.0
-FIGURES3 = Figures()  # FMI 3.0 (only counts: the memory and thread measurements are FMI 2.0's)
+FIGURES3 = Figures()  # FMI 3.0's counts (its memory and thread measurements are FIGURES' "(FMI 3.0)" rows)
 
 # Per version: its figures, and what makes its unreachable cells unreachable.
 VERSIONS = {

@@ -41,7 +41,11 @@
  *       not return fmi2OK ends the run with "step I status S". Used to compare runs inside
  *       an older Linux distribution (chroot) with runs on the build machine.
  *
- * VRS is a comma-separated list of the Real value references to read after each step.
+ * VRS is a comma-separated list of the Real value references to read after each step (an
+ * FMI 3.0 array of N elements as VRxN).
+ * With --fmi3 first, every mode but longrun runs through the library's FMI 3.0 functions
+ * (Co-Simulation, fmi3DoStep's out-arguments ignored) instead of FMI 2.0's; GUID is then the
+ * instantiationToken.
  * The FMI types come from the standard's headers (fmpy ships them; -I that folder).
  */
 #define _GNU_SOURCE
@@ -58,6 +62,7 @@
 #include <unistd.h>
 
 #include "fmi2FunctionTypes.h"
+#include "fmi3FunctionTypes.h"
 
 #ifdef COUNT_ALLOCATIONS
 extern void *__libc_malloc(size_t);
@@ -80,6 +85,7 @@ void *realloc(void *p, size_t n) {
 #endif
 
 #define MAX_VRS 256
+#define MAX_VALUES 1024
 #define MAX_THREADS 64
 
 static struct {
@@ -105,14 +111,13 @@ static struct {
 static const char *guid;
 static fmi2ValueReference vrs[MAX_VRS];
 static size_t nvrs;
+static size_t nvalues; /* the values of VRS: an FMI 3.0 array VRxN counts N */
 static atomic_long error_lines;
 static atomic_long unexpected_lines;
 
-/* Errors are expected only where the host provokes them (componentEnvironment != NULL). */
-static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
-                   fmi2String message, ...) {
-    (void)name;
-    (void)category;
+/* Errors are expected only where the host provokes them (the environment is not NULL);
+ * fmi2Error and fmi3Error are both 3. */
+static void count_line(const void *env, int status, const char *message) {
     if (status < fmi2Error) return;
     if (env) {
         atomic_fetch_add(&error_lines, 1);
@@ -120,6 +125,18 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
         atomic_fetch_add(&unexpected_lines, 1);
         fprintf(stderr, "unexpected error line: %s\n", message);
     }
+}
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
+                   fmi2String message, ...) {
+    (void)name;
+    (void)category;
+    count_line(env, status, message);
+}
+
+static void log_message3(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
+    (void)category;
+    count_line(env, status, message);
 }
 
 static int expect_errors = 1;
@@ -131,13 +148,109 @@ static void die(const char *what) {
     exit(2);
 }
 
+/* --fmi3: every mode but longrun through the library's FMI 3.0 functions (Co-Simulation)
+ * instead of FMI 2.0's; the host_ functions below are the one place that knows which. */
+static int use_fmi3;
+static struct {
+    fmi3InstantiateCoSimulationTYPE *instantiate;
+    fmi3FreeInstanceTYPE *free_instance;
+    fmi3EnterInitializationModeTYPE *enter_initialization_mode;
+    fmi3ExitInitializationModeTYPE *exit_initialization_mode;
+    fmi3TerminateTYPE *terminate;
+    fmi3ResetTYPE *reset;
+    fmi3GetFloat64TYPE *get_float64;
+    fmi3SetFloat64TYPE *set_float64;
+    fmi3DoStepTYPE *do_step;
+    fmi3GetFMUStateTYPE *get_fmu_state;
+    fmi3SetFMUStateTYPE *set_fmu_state;
+    fmi3FreeFMUStateTYPE *free_fmu_state;
+    fmi3SerializedFMUStateSizeTYPE *serialized_fmu_state_size;
+    fmi3SerializeFMUStateTYPE *serialize_fmu_state;
+    fmi3DeserializeFMUStateTYPE *deserialize_fmu_state;
+} fmi3;
+
+typedef void *instance; /* an fmi2Component or an fmi3Instance */
+typedef void *fmu_state;
+
+/* A Co-Simulation instance; the error lines it logs count as provoked when `provoked`. */
+static instance host_instantiate(const char *name, const char *token, const char *resources, int provoked) {
+    if (use_fmi3)
+        return fmi3.instantiate(name, token, NULL, fmi3False, fmi3False, fmi3False, fmi3False, NULL, 0,
+                                provoked ? &expect_errors : NULL, log_message3, NULL);
+    return fmi.instantiate(name, fmi2CoSimulation, token, resources, provoked ? &provoking : &callbacks, fmi2False,
+                           fmi2False);
+}
+
+/* The experiment from 0 (a relative tolerance when > 0, no stop time), into initialization. */
+static int host_enter_initialization(instance c, double tolerance) {
+    if (use_fmi3) return fmi3.enter_initialization_mode(c, tolerance > 0.0, tolerance, 0.0, fmi3False, 0.0);
+    int status = fmi.setup_experiment(c, tolerance > 0.0, tolerance, 0.0, fmi2False, 0.0);
+    return status != fmi2OK ? status : (int)fmi.enter_initialization_mode(c);
+}
+
+static int host_exit_initialization(instance c) {
+    return use_fmi3 ? fmi3.exit_initialization_mode(c) : fmi.exit_initialization_mode(c);
+}
+
+/* `n` value references with `n_values` values (FMI 3.0 counts an array's elements). */
+static int host_get(instance c, const fmi2ValueReference *vr, size_t n, double *values, size_t n_values) {
+    return use_fmi3 ? fmi3.get_float64(c, vr, n, values, n_values) : fmi.get_real(c, vr, n, values);
+}
+
+static int host_set(instance c, const fmi2ValueReference *vr, size_t n, const double *values) {
+    return use_fmi3 ? fmi3.set_float64(c, vr, n, values, n) : fmi.set_real(c, vr, n, values);
+}
+
+static int host_do_step(instance c, double t, double h) {
+    if (!use_fmi3) return fmi.do_step(c, t, h, fmi2True);
+    fmi3Boolean event, terminate, early;
+    fmi3Float64 last;
+    return fmi3.do_step(c, t, h, fmi3True, &event, &terminate, &early, &last);
+}
+
+static int host_get_fmu_state(instance c, fmu_state *s) {
+    return use_fmi3 ? fmi3.get_fmu_state(c, s) : fmi.get_fmu_state(c, s);
+}
+
+static int host_set_fmu_state(instance c, fmu_state s) {
+    return use_fmi3 ? fmi3.set_fmu_state(c, s) : fmi.set_fmu_state(c, s);
+}
+
+static int host_free_fmu_state(instance c, fmu_state *s) {
+    return use_fmi3 ? fmi3.free_fmu_state(c, s) : fmi.free_fmu_state(c, s);
+}
+
+static int host_serialized_size(instance c, fmu_state s, size_t *size) {
+    return use_fmi3 ? fmi3.serialized_fmu_state_size(c, s, size) : fmi.serialized_fmu_state_size(c, s, size);
+}
+
+static int host_serialize(instance c, fmu_state s, unsigned char *bytes, size_t size) {
+    return use_fmi3 ? fmi3.serialize_fmu_state(c, s, bytes, size)
+                    : fmi.serialize_fmu_state(c, s, (fmi2Byte *)bytes, size);
+}
+
+static int host_deserialize(instance c, const unsigned char *bytes, size_t size, fmu_state *s) {
+    return use_fmi3 ? fmi3.deserialize_fmu_state(c, bytes, size, s)
+                    : fmi.deserialize_fmu_state(c, (const fmi2Byte *)bytes, size, s);
+}
+
+static int host_terminate(instance c) { return use_fmi3 ? fmi3.terminate(c) : fmi.terminate(c); }
+static int host_reset(instance c) { return use_fmi3 ? fmi3.reset(c) : fmi.reset(c); }
+
+static void host_free(instance c) {
+    if (use_fmi3)
+        fmi3.free_instance(c);
+    else
+        fmi.free_instance(c);
+}
+
 static void *symbol(void *library, const char *name) {
     void *f = dlsym(library, name);
     if (!f) die(name);
     return f;
 }
 
-static void check(fmi2Status status, const char *what) {
+static void check(int status, const char *what) {
     if (status != fmi2OK) {
         fprintf(stderr, "stress_host: %s returned %d\n", what, status);
         exit(3);
@@ -164,7 +277,7 @@ struct run {
     int steps;
     double h;
     long input_vr; /* -1: none */
-    fmi2Component c;
+    instance c;
     double time;
     uint64_t hash;
 };
@@ -172,36 +285,34 @@ struct run {
 static void run_instantiate(struct run *r) {
     char name[32];
     snprintf(name, sizeof name, "stress%d", r->index);
-    r->c = fmi.instantiate(name, fmi2CoSimulation, guid, "file:///tmp/stress/resources", &callbacks, fmi2False,
-                           fmi2False);
-    if (!r->c) die("fmi2Instantiate returned NULL");
-    check(fmi.setup_experiment(r->c, fmi2False, 0.0, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
-    check(fmi.enter_initialization_mode(r->c), "fmi2EnterInitializationMode");
+    r->c = host_instantiate(name, guid, "file:///tmp/stress/resources", 0);
+    if (!r->c) die("instantiate returned NULL");
+    check(host_enter_initialization(r->c, 0.0), "enter initialization");
     if (r->input_vr >= 0) {
         fmi2ValueReference vr = (fmi2ValueReference)r->input_vr;
         fmi2Real value;
-        check(fmi.get_real(r->c, &vr, 1, &value), "fmi2GetReal");
+        check(host_get(r->c, &vr, 1, &value, 1), "get the input");
         value += 0.01 * r->index;
-        check(fmi.set_real(r->c, &vr, 1, &value), "fmi2SetReal");
+        check(host_set(r->c, &vr, 1, &value), "set the input");
     }
-    check(fmi.exit_initialization_mode(r->c), "fmi2ExitInitializationMode");
+    check(host_exit_initialization(r->c), "exit initialization");
     r->time = 0.0;
     r->hash = 14695981039346656037ull;
 }
 
 static void run_steps(struct run *r) {
-    fmi2Real values[MAX_VRS];
+    fmi2Real values[MAX_VALUES];
     for (int i = 0; i < r->steps; i++) {
-        check(fmi.do_step(r->c, r->time, r->h, fmi2True), "fmi2DoStep");
+        check(host_do_step(r->c, r->time, r->h), "do step");
         r->time += r->h;
-        check(fmi.get_real(r->c, vrs, nvrs, values), "fmi2GetReal");
-        r->hash = hash_values(r->hash, values, nvrs);
+        check(host_get(r->c, vrs, nvrs, values, nvalues), "get the values");
+        r->hash = hash_values(r->hash, values, nvalues);
     }
 }
 
 static void run_free(struct run *r) {
-    check(fmi.terminate(r->c), "fmi2Terminate");
-    fmi.free_instance(r->c);
+    check(host_terminate(r->c), "terminate");
+    host_free(r->c);
     r->c = NULL;
 }
 
@@ -236,19 +347,19 @@ static uint64_t alone(int index, int steps, double h, long input_vr) {
 }
 
 /* Save, serialize, deserialize, restore and free FMU states: every path that allocates one. */
-static void fmu_state_round_trip(fmi2Component c) {
-    fmi2FMUstate saved = NULL, copy = NULL;
+static void fmu_state_round_trip(instance c) {
+    fmu_state saved = NULL, copy = NULL;
     size_t size = 0;
-    check(fmi.get_fmu_state(c, &saved), "fmi2GetFMUstate");
-    check(fmi.serialized_fmu_state_size(c, saved, &size), "fmi2SerializedFMUstateSize");
-    fmi2Byte *bytes = malloc(size);
+    check(host_get_fmu_state(c, &saved), "get FMU state");
+    check(host_serialized_size(c, saved, &size), "serialized FMU state size");
+    unsigned char *bytes = malloc(size);
     if (!bytes) die("malloc");
-    check(fmi.serialize_fmu_state(c, saved, bytes, size), "fmi2SerializeFMUstate");
-    check(fmi.deserialize_fmu_state(c, bytes, size, &copy), "fmi2DeSerializeFMUstate");
-    check(fmi.set_fmu_state(c, copy), "fmi2SetFMUstate");
+    check(host_serialize(c, saved, bytes, size), "serialize FMU state");
+    check(host_deserialize(c, bytes, size, &copy), "deserialize FMU state");
+    check(host_set_fmu_state(c, copy), "set FMU state");
     free(bytes);
-    check(fmi.free_fmu_state(c, &saved), "fmi2FreeFMUstate");
-    check(fmi.free_fmu_state(c, &copy), "fmi2FreeFMUstate");
+    check(host_free_fmu_state(c, &saved), "free FMU state");
+    check(host_free_fmu_state(c, &copy), "free FMU state");
 }
 
 static int cycles(long n, int steps, double h) {
@@ -260,15 +371,14 @@ static int cycles(long n, int steps, double h) {
         run_steps(&r);
         fmu_state_round_trip(r.c);
         /* An illegal call (fmi2Error, one log line), then reset from the error state. */
-        fmi2Component c = r.c;
-        fmi2Component refused = fmi.instantiate("refused", fmi2CoSimulation, "{not-this-guid}", NULL, &provoking,
-                                                fmi2False, fmi2False);
+        instance c = r.c;
+        instance refused = host_instantiate("refused", "{not-this-guid}", NULL, 1);
         if (refused) die("a wrong GUID was accepted");
-        fmi.free_instance(c);
-        c = fmi.instantiate("again", fmi2CoSimulation, guid, NULL, &provoking, fmi2False, fmi2False);
-        if (fmi.exit_initialization_mode(c) != fmi2Error) die("an illegal call was accepted");
-        check(fmi.reset(c), "fmi2Reset");
-        fmi.free_instance(c);
+        host_free(c);
+        c = host_instantiate("again", guid, NULL, 1);
+        if (host_exit_initialization(c) != fmi2Error) die("an illegal call was accepted");
+        check(host_reset(c), "reset");
+        host_free(c);
         if (i + 1 == warm) rss_warm = rss_kib();
     }
     printf("rss_kib %ld %ld\n", rss_warm, rss_kib());
@@ -321,7 +431,7 @@ static int noalloc(int steps, double h) {
     run_steps(&r); /* the first step may touch lazily initialised state of the C library */
     atomic_store(&counting, 1);
     for (int i = 0; i < steps; i++) {
-        check(fmi.do_step(r.c, r.time, h, fmi2True), "fmi2DoStep");
+        check(host_do_step(r.c, r.time, h), "do step");
         r.time += h;
     }
     atomic_store(&counting, 0);
@@ -340,16 +450,14 @@ static int noalloc(int steps, double h) {
 static double experiment_tolerance = 0.0;
 
 /* An initialized instance with its input (if any) at `input`. */
-static fmi2Component initialized_with_input(long input_vr, double input) {
-    fmi2Component c = fmi.instantiate("long", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
-    if (!c) die("fmi2Instantiate returned NULL");
-    check(fmi.setup_experiment(c, experiment_tolerance > 0.0, experiment_tolerance, 0.0, fmi2False, 0.0),
-          "fmi2SetupExperiment");
-    check(fmi.enter_initialization_mode(c), "fmi2EnterInitializationMode");
-    check(fmi.exit_initialization_mode(c), "fmi2ExitInitializationMode");
+static instance initialized_with_input(long input_vr, double input) {
+    instance c = host_instantiate("long", guid, NULL, 0);
+    if (!c) die("instantiate returned NULL");
+    check(host_enter_initialization(c, experiment_tolerance), "enter initialization");
+    check(host_exit_initialization(c), "exit initialization");
     if (input_vr >= 0) {
         fmi2ValueReference vr = (fmi2ValueReference)input_vr;
-        check(fmi.set_real(c, &vr, 1, &input), "fmi2SetReal");
+        check(host_set(c, &vr, 1, &input), "set the input");
     }
     return c;
 }
@@ -381,16 +489,16 @@ static int longrun(long steps, double h, fmi2ValueReference energy_vrs[3], long 
 
 static int traps(double h, long input_vr) {
     const int enabled = FE_OVERFLOW | FE_INVALID | FE_DIVBYZERO;
-    fmi2Component c = initialized_with_input(-1, 0.0);
+    instance c = initialized_with_input(-1, 0.0);
     fmi2ValueReference vr = (fmi2ValueReference)input_vr;
     fmi2Real huge = 1e308;
-    if (input_vr >= 0) check(fmi.set_real(c, &vr, 1, &huge), "fmi2SetReal");
+    if (input_vr >= 0) check(host_set(c, &vr, 1, &huge), "set the input");
     if (feenableexcept(enabled) == -1) die("feenableexcept");
-    fmi2Status status = fmi.do_step(c, 0.0, h, fmi2True);
+    int status = host_do_step(c, 0.0, h);
     int after = fegetexcept();
     fedisableexcept(enabled);
     printf("do_step_status %d\ntraps_after_call %s\n", status, after == enabled ? "same" : "changed");
-    fmi.free_instance(c);
+    host_free(c);
     return 0;
 }
 
@@ -401,16 +509,16 @@ static int unfreed(long n, int steps, double h) {
         struct run r = {0, steps, h, -1, NULL, 0.0, 0};
         run_instantiate(&r);
         run_steps(&r);
-        fmi2FMUstate first = NULL, second = NULL, copy = NULL;
+        fmu_state first = NULL, second = NULL, copy = NULL;
         size_t size = 0;
-        check(fmi.get_fmu_state(r.c, &first), "fmi2GetFMUstate");
-        check(fmi.get_fmu_state(r.c, &second), "fmi2GetFMUstate");
-        check(fmi.serialized_fmu_state_size(r.c, second, &size), "fmi2SerializedFMUstateSize");
-        fmi2Byte *bytes = malloc(size + 64);
+        check(host_get_fmu_state(r.c, &first), "get FMU state");
+        check(host_get_fmu_state(r.c, &second), "get FMU state");
+        check(host_serialized_size(r.c, second, &size), "serialized FMU state size");
+        unsigned char *bytes = malloc(size + 64);
         if (!bytes) die("malloc");
         /* A larger buffer than the state is fine. */
-        check(fmi.serialize_fmu_state(r.c, second, bytes, size + 64), "fmi2SerializeFMUstate");
-        check(fmi.deserialize_fmu_state(r.c, bytes, size, &copy), "fmi2DeSerializeFMUstate");
+        check(host_serialize(r.c, second, bytes, size + 64), "serialize FMU state");
+        check(host_deserialize(r.c, bytes, size, &copy), "deserialize FMU state");
         free(bytes);
         run_free(&r); /* the three FMU states go with the instance */
         if (i + 1 == warm) rss_warm = rss_kib();
@@ -421,23 +529,23 @@ static int unfreed(long n, int steps, double h) {
 
 static int trajectory(int steps, double h, long set_vr, double set_value) {
     struct run r = {0, steps, h, -1, NULL, 0.0, 0};
-    fmi2Real values[MAX_VRS];
+    fmi2Real values[MAX_VALUES];
     run_instantiate(&r);
     if (set_vr >= 0) {
         fmi2ValueReference vr = (fmi2ValueReference)set_vr;
-        check(fmi.set_real(r.c, &vr, 1, &set_value), "fmi2SetReal");
+        check(host_set(r.c, &vr, 1, &set_value), "set a value");
     }
     for (int i = 0; i < steps; i++) {
-        fmi2Status status = fmi.do_step(r.c, r.time, h, fmi2True);
+        int status = host_do_step(r.c, r.time, h);
         if (status != fmi2OK) {
-            printf("step %d status %d\n", i, (int)status);
-            fmi.free_instance(r.c);
+            printf("step %d status %d\n", i, status);
+            host_free(r.c);
             return 0;
         }
         r.time += h;
-        check(fmi.get_real(r.c, vrs, nvrs, values), "fmi2GetReal");
+        check(host_get(r.c, vrs, nvrs, values, nvalues), "get the values");
         printf("%d", i);
-        for (size_t k = 0; k < nvrs; k++) {
+        for (size_t k = 0; k < nvalues; k++) {
             uint64_t bits;
             memcpy(&bits, &values[k], sizeof bits);
             printf(" %016llx", (unsigned long long)bits);
@@ -449,12 +557,21 @@ static int trajectory(int steps, double h, long set_vr, double set_value) {
 }
 
 int main(int argc, char **argv) {
-    if (argc < 5) die("usage: stress_host LIB GUID VRS MODE ...");
+    if (argc > 1 && !strcmp(argv[1], "--fmi3")) {
+        use_fmi3 = 1;
+        argv++;
+        argc--;
+    }
+    if (argc < 5) die("usage: stress_host [--fmi3] LIB GUID VRS MODE ...");
     void *library = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!library) die(dlerror());
     guid = argv[2];
-    for (char *item = strtok(argv[3], ","); item && nvrs < MAX_VRS; item = strtok(NULL, ","))
-        vrs[nvrs++] = (fmi2ValueReference)strtoul(item, NULL, 10);
+    for (char *item = strtok(argv[3], ","); item && nvrs < MAX_VRS; item = strtok(NULL, ",")) {
+        char *end = NULL;
+        vrs[nvrs++] = (fmi2ValueReference)strtoul(item, &end, 10);
+        nvalues += *end == 'x' ? strtoul(end + 1, NULL, 10) : 1;
+    }
+    if (nvalues > MAX_VALUES) die("too many values");
     fmi.instantiate = symbol(library, "fmi2Instantiate");
     fmi.free_instance = symbol(library, "fmi2FreeInstance");
     fmi.setup_experiment = symbol(library, "fmi2SetupExperiment");
@@ -472,6 +589,23 @@ int main(int argc, char **argv) {
     fmi.serialize_fmu_state = symbol(library, "fmi2SerializeFMUstate");
     fmi.deserialize_fmu_state = symbol(library, "fmi2DeSerializeFMUstate");
     fmi.get_real_status = symbol(library, "fmi2GetRealStatus");
+    if (use_fmi3) {
+        fmi3.instantiate = symbol(library, "fmi3InstantiateCoSimulation");
+        fmi3.free_instance = symbol(library, "fmi3FreeInstance");
+        fmi3.enter_initialization_mode = symbol(library, "fmi3EnterInitializationMode");
+        fmi3.exit_initialization_mode = symbol(library, "fmi3ExitInitializationMode");
+        fmi3.terminate = symbol(library, "fmi3Terminate");
+        fmi3.reset = symbol(library, "fmi3Reset");
+        fmi3.get_float64 = symbol(library, "fmi3GetFloat64");
+        fmi3.set_float64 = symbol(library, "fmi3SetFloat64");
+        fmi3.do_step = symbol(library, "fmi3DoStep");
+        fmi3.get_fmu_state = symbol(library, "fmi3GetFMUState");
+        fmi3.set_fmu_state = symbol(library, "fmi3SetFMUState");
+        fmi3.free_fmu_state = symbol(library, "fmi3FreeFMUState");
+        fmi3.serialized_fmu_state_size = symbol(library, "fmi3SerializedFMUStateSize");
+        fmi3.serialize_fmu_state = symbol(library, "fmi3SerializeFMUState");
+        fmi3.deserialize_fmu_state = symbol(library, "fmi3DeserializeFMUState");
+    }
     const char *mode = argv[4];
     int status = 2; /* die() exits; clang cannot tell */
     if (!strcmp(mode, "cycles") && argc == 8)
@@ -480,7 +614,7 @@ int main(int argc, char **argv) {
         status = threads(atoi(argv[5]), atoi(argv[6]), atof(argv[7]), !strcmp(argv[8], "-") ? -1 : atol(argv[8]));
     else if (!strcmp(mode, "handoff") && argc == 7)
         status = handoff(atoi(argv[5]), atof(argv[6]));
-    else if (!strcmp(mode, "longrun") && argc == 12) {
+    else if (!strcmp(mode, "longrun") && argc == 12 && !use_fmi3) {
         experiment_tolerance = atof(argv[11]);
         fmi2ValueReference energy[3] = {(fmi2ValueReference)atol(argv[7]), (fmi2ValueReference)atol(argv[8]),
                                         (fmi2ValueReference)atol(argv[9])};
