@@ -78,7 +78,9 @@ pub trait Fields {
     }
 
     /// A real with a rule of its own (a parameter's, a step size's): `rule` says why a value
-    /// is refused, as `= value is refused: ...` after the name.
+    /// is refused, as `= value is refused: ...` after the name. Only a checking pass
+    /// ([`Reader`]) applies the rule; every other pass treats it as a real.
+    #[inline(always)]
     fn ruled_real(
         &mut self,
         name: &'static str,
@@ -86,6 +88,18 @@ pub trait Fields {
         _rule: &dyn Fn(f64) -> Result<(), String>,
     ) {
         self.real(name, value);
+    }
+
+    /// Reals with rules of their own, `name(i)` and `rule(i, value)` those of `values[i]`:
+    /// all at once, as [`Fields::reals`]; a checking pass ([`Reader`]) checks each one.
+    #[inline(always)]
+    fn ruled_reals(
+        &mut self,
+        values: &mut [f64],
+        _name: &dyn Fn(usize) -> &'static str,
+        _rule: &dyn Fn(usize, f64) -> Result<(), String>,
+    ) {
+        self.reals("ruled reals", values);
     }
 
     /// A member of an enumeration that lists all its members in `all`.
@@ -165,18 +179,52 @@ impl Fields for Writer<'_> {
     #[inline]
     fn reals(&mut self, _: &'static str, values: &mut [f64]) {
         #[cfg(target_endian = "little")]
-        {
-            // SAFETY: `values` is `8 * len` initialized bytes (f64 has no padding), read as
-            // bytes for the length of the borrow.
-            let bytes = unsafe {
-                std::slice::from_raw_parts(values.as_ptr().cast::<u8>(), 8 * values.len())
-            };
-            self.0.extend_from_slice(bytes);
-        }
+        self.0.extend_from_slice(f64_bytes(values));
         #[cfg(not(target_endian = "little"))]
         for value in values {
             self.0.extend_from_slice(&value.to_le_bytes());
         }
+    }
+}
+
+/// The bytes of `values` in memory (on a little-endian target, their `to_le_bytes`).
+#[inline(always)]
+fn f64_bytes(values: &[f64]) -> &[u8] {
+    // SAFETY: `values` is `8 * len` initialized bytes (f64 has no padding), read as bytes
+    // for the length of the borrow.
+    unsafe { std::slice::from_raw_parts(values.as_ptr().cast::<u8>(), 8 * values.len()) }
+}
+
+/// [`f64_bytes`], to write: every bit pattern is an f64.
+#[inline(always)]
+fn f64_bytes_mut(values: &mut [f64]) -> &mut [u8] {
+    // SAFETY: as `f64_bytes`, written for the length of the borrow; any bytes make f64s.
+    unsafe { std::slice::from_raw_parts_mut(values.as_mut_ptr().cast::<u8>(), 8 * values.len()) }
+}
+
+/// Copies `from` into `to` (as long, a multiple of 8 bytes): up to 8 words as a copy of
+/// that fixed size, which needs no call of `memcpy` (that would cost more than the copy),
+/// more with `memcpy`.
+#[inline(always)]
+fn copy_words(to: &mut [u8], from: &[u8]) {
+    match from.len() {
+        0 => {}
+        8 => copy_fixed::<8>(to, from),
+        16 => copy_fixed::<16>(to, from),
+        24 => copy_fixed::<24>(to, from),
+        32 => copy_fixed::<32>(to, from),
+        40 => copy_fixed::<40>(to, from),
+        48 => copy_fixed::<48>(to, from),
+        56 => copy_fixed::<56>(to, from),
+        64 => copy_fixed::<64>(to, from),
+        _ => to.copy_from_slice(from),
+    }
+}
+
+#[inline(always)]
+fn copy_fixed<const N: usize>(to: &mut [u8], from: &[u8]) {
+    if let (Some(to), Some(from)) = (to.first_chunk_mut::<N>(), from.first_chunk::<N>()) {
+        *to = *from;
     }
 }
 
@@ -223,15 +271,6 @@ impl Fields for OwnReader<'_> {
     fn matching(&mut self, _: &'static str, _: u32) {
         self.position += 4;
     }
-    #[inline(always)]
-    fn ruled_real(
-        &mut self,
-        name: &'static str,
-        value: &mut f64,
-        _rule: &dyn Fn(f64) -> Result<(), String>,
-    ) {
-        self.real(name, value);
-    }
     /// All at once, as [`Writer`] wrote them.
     #[inline]
     fn reals(&mut self, _: &'static str, values: &mut [f64]) {
@@ -240,6 +279,9 @@ impl Fields for OwnReader<'_> {
             return;
         };
         self.position = end;
+        #[cfg(target_endian = "little")]
+        copy_words(f64_bytes_mut(values), bytes);
+        #[cfg(not(target_endian = "little"))]
         for (value, bytes) in values.iter_mut().zip(bytes.chunks_exact(8)) {
             let mut word = [0; 8];
             word.copy_from_slice(bytes);
@@ -339,6 +381,17 @@ impl Fields for Reader<'_> {
         }
     }
 
+    fn ruled_reals(
+        &mut self,
+        values: &mut [f64],
+        name: &dyn Fn(usize) -> &'static str,
+        rule: &dyn Fn(usize, f64) -> Result<(), String>,
+    ) {
+        for (i, value) in values.iter_mut().enumerate() {
+            self.ruled_real(name(i), value, &|v| rule(i, v));
+        }
+    }
+
     fn code(&mut self, name: &'static str, _: &mut u32, count: u32) {
         let Some(read) = self.take_u32(name) else {
             return;
@@ -360,10 +413,12 @@ impl Fields for Reader<'_> {
     }
 }
 
-/// Starts an in-memory FMU state in `out`: cleared, its capacity kept (a reused state
-/// allocates nothing), to be written by the returned [`Writer`].
-pub fn payload_writer(out: &mut Vec<u8>) -> Writer<'_> {
+/// Starts an in-memory FMU state of `length` bytes, the payload's, in `out`: cleared, with
+/// room for them (a reused state has it and allocates nothing), to be written by the
+/// returned [`Writer`].
+pub fn payload_writer(out: &mut Vec<u8>, length: usize) -> Writer<'_> {
     out.clear();
+    out.reserve_exact(length);
     Writer(out)
 }
 
@@ -583,13 +638,13 @@ mod tests {
 
     #[test]
     fn an_in_memory_payload_restores_bitwise_and_serializes_to_the_same_bytes() {
+        let length = sample().expected_length();
         let mut payload = vec![0xee; 3];
-        sample().fields(&mut payload_writer(&mut payload));
-        assert_eq!(
-            payload.len(),
-            sample().expected_length(),
-            "cleared, then written"
-        );
+        sample().fields(&mut payload_writer(&mut payload, length));
+        assert_eq!(payload.len(), length);
+        let mut reused = vec![0xee; length + 5];
+        sample().fields(&mut payload_writer(&mut reused, length));
+        assert_eq!(reused, payload, "cleared, then written");
         let mut target = other();
         target.fields(&mut OwnReader::new(&payload));
         assert_eq!(target, sample());

@@ -191,6 +191,9 @@ pub struct Instance<M: Model> {
     duals: Option<Box<Duals>>,
     /// The FMU states handed to the host and not freed yet, freed with the instance.
     pub fmu_states: HandedOut<crate::fmu_state::InMemory>,
+    /// The length of this model's FMU state payload (measured once: it depends only on
+    /// the model).
+    fmu_state_length: usize,
     _model: PhantomData<M>,
 }
 
@@ -198,7 +201,7 @@ impl<M: Model> Instance<M> {
     pub fn new(logger: Logger, resource_location: Option<PathBuf>) -> Instance<M> {
         let decl = &M::DECLARATION;
         let nominals: Vec<f64> = decl.states.iter().map(|s| s.nominal).collect();
-        Instance {
+        let mut instance = Instance {
             logger,
             interface: Interface::CoSimulation,
             standard: Standard::Fmi2,
@@ -217,8 +220,11 @@ impl<M: Model> Instance<M> {
             input_polynomials: InputPolynomials::new(decl.inputs.len()),
             duals: None,
             fmu_states: HandedOut::default(),
+            fmu_state_length: 0,
             _model: PhantomData,
-        }
+        };
+        instance.fmu_state_length = instance.measure_fmu_state();
+        instance
     }
 
     /// The same instance for another interface (a new instance is a Co-Simulation slave).

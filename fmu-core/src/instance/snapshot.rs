@@ -26,10 +26,13 @@ impl<M: Model> Instance<M> {
         f.optional_real("tolerance", &mut self.experiment.tolerance);
         f.real("startTime", &mut self.experiment.start_time);
         f.optional_real("stopTime", &mut self.experiment.stop_time);
-        let parameters = self.values.parameters.iter_mut().zip(decl.parameters);
-        let inputs = self.values.inputs.iter_mut().zip(decl.inputs);
-        for (value, declared) in parameters.chain(inputs) {
-            f.ruled_real(declared.name, value, &|v| declared.rule.check_value(v));
+        for (values, declared) in [
+            (&mut self.values.parameters, decl.parameters),
+            (&mut self.values.inputs, decl.inputs),
+        ] {
+            f.ruled_reals(values, &|i| declared[i].name, &|i, v| {
+                declared[i].rule.check_value(v)
+            });
         }
         for order in &mut self.input_polynomials.derivatives {
             f.reals("input derivatives", order);
@@ -48,12 +51,21 @@ impl<M: Model> Instance<M> {
         self.integrator.fields(f);
     }
 
+    /// The length of the payload, which depends only on the model (measured once, by
+    /// [`Instance::new`]).
+    pub(super) fn measure_fmu_state(&mut self) -> usize {
+        let mut measure = Measure::default();
+        self.fmu_state_fields(&mut measure);
+        measure.0
+    }
+
     /// Writes the instance's in-memory FMU state into `out`, its payload overwritten in
     /// place (a state of this model reused allocates nothing).
     pub fn save_fmu_state(&mut self, out: &mut InMemory) {
         out.standard = self.standard;
         out.interface = self.interface;
-        self.fmu_state_fields(&mut fmu_state::payload_writer(&mut out.payload));
+        let length = self.fmu_state_length;
+        self.fmu_state_fields(&mut fmu_state::payload_writer(&mut out.payload, length));
     }
 
     /// An in-memory FMU state of this instance's standard and interface with `payload`, one
@@ -82,9 +94,8 @@ impl<M: Model> Instance<M> {
     pub fn check_fmu_state<'a>(&mut self, function: &str, bytes: &'a [u8]) -> FmiResult<&'a [u8]> {
         let refuse =
             |why: String| FmiError::error(format!("{function}: {why}; nothing was changed"));
-        let mut measure = Measure::default();
-        self.fmu_state_fields(&mut measure);
-        let payload = fmu_state::payload(bytes, self.guid, measure.0).map_err(refuse)?;
+        let payload =
+            fmu_state::payload(bytes, self.guid, self.fmu_state_length).map_err(refuse)?;
         let mut check = Reader::checking(payload);
         self.fmu_state_fields(&mut check);
         check.finish().map_err(refuse)?;
@@ -112,13 +123,11 @@ impl<M: Model> Instance<M> {
                 fmu_type(self.interface)
             )));
         }
-        let mut measure = Measure::default();
-        self.fmu_state_fields(&mut measure);
-        if saved.payload.len() != measure.0 {
+        if saved.payload.len() != self.fmu_state_length {
             return Err(refuse(format!(
                 "the payload has {} bytes; an FMU state of this model has {}",
                 saved.payload.len(),
-                measure.0
+                self.fmu_state_length
             )));
         }
         self.fmu_state_fields(&mut OwnReader::new(&saved.payload));
