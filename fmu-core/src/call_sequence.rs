@@ -136,9 +136,11 @@ pub trait ApiFunction: Copy {
 
 impl ApiFunction for Function {
     const STANDARD: Standard = Standard::Fmi2;
+    #[inline]
     fn c_name(self) -> &'static str {
         Function::c_name(self)
     }
+    #[inline]
     fn allowed_mask(self, interface: Interface) -> u16 {
         allowed_mask(interface, self)
     }
@@ -164,6 +166,7 @@ macro_rules! functions {
             /// Every function, in declaration order.
             pub const ALL: &'static [Function] = &[$($(Function::$function,)*)*];
 
+            #[inline]
             pub fn c_name(self) -> &'static str {
                 match self {
                     $($(Function::$function => stringify!($c_name),)*)*
@@ -264,6 +267,7 @@ const MODEL_EXCHANGE: CommonRows = CommonRows {
 
 /// The states of a function both interfaces have, `None` for the others. FreeInstance is
 /// also allowed in `fatal`: freeing is the one meaningful call left there.
+#[inline]
 const fn common_mask(rows: &CommonRows, function: Function) -> Option<u16> {
     use Function::*;
     Some(match function {
@@ -289,6 +293,7 @@ const fn common_mask(rows: &CommonRows, function: Function) -> Option<u16> {
 
 /// The states in which `function` may be called on a Co-Simulation slave (FMI 2.0.4 §4.2.4);
 /// the Model Exchange functions never.
+#[inline]
 pub const fn co_simulation_mask(function: Function) -> u16 {
     use Function::*;
     if let Some(mask) = common_mask(&CO_SIMULATION, function) {
@@ -310,6 +315,7 @@ pub const fn co_simulation_mask(function: Function) -> u16 {
 
 /// The states in which `function` may be called on a Model Exchange instance (FMI 2.0.4
 /// §3.2.3); the Co-Simulation functions never.
+#[inline]
 pub const fn model_exchange_mask(function: Function) -> u16 {
     use Function::*;
     if let Some(mask) = common_mask(&MODEL_EXCHANGE, function) {
@@ -328,6 +334,7 @@ pub const fn model_exchange_mask(function: Function) -> u16 {
 }
 
 /// The states in which `function` may be called on an instance of `interface`.
+#[inline]
 pub const fn allowed_mask(interface: Interface, function: Function) -> u16 {
     match interface {
         Interface::CoSimulation => co_simulation_mask(function),

@@ -27,6 +27,9 @@ use crate::variables::{
     places, runtime_enumeration, runtime_real, setter_rule, Lookup, Phase, Place, Variable,
 };
 
+/// The exponent bits of an f64: all ones for an infinity or NaN.
+const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+
 /// Holds a model's [`Lookup`] as a constant, evaluated when the library is compiled.
 struct Compiled<M>(PhantomData<M>);
 
@@ -113,6 +116,18 @@ impl Values {
             &mut self.derivatives,
             &mut self.outputs,
         ]
+    }
+
+    /// Column `column` of [`Values::columns`] (the outputs for any larger number).
+    #[inline(always)]
+    fn column_values(&self, column: usize) -> &[f64] {
+        match column {
+            0 => &self.parameters,
+            1 => &self.inputs,
+            2 => &self.states,
+            3 => &self.derivatives,
+            _ => &self.outputs,
+        }
     }
 
     /// Which of [`Values::columns`] holds `slot`, and where.
@@ -497,6 +512,31 @@ impl<M: Model> Instance<M> {
         self.state = InstanceState::Instantiated;
         self.log_event(|| "reset to the start values".to_string());
         Ok(Status::Ok)
+    }
+
+    /// fmi2GetReal's fast path: the values of `vrs` into `out` when they are up to date, are
+    /// in the value arrays, their value references in the lookup table, and all finite, with
+    /// no floating-point arithmetic (the host's environment is fine for it); `false`, with
+    /// `out` partly written, for anything else: [`Instance::get_real`] then answers.
+    #[inline(always)]
+    pub fn read_reals(&self, vrs: &[u32], out: &mut [f64]) -> bool {
+        if !(self.computed_valid && self.derivatives_valid) {
+            return false;
+        }
+        for (&vr, value) in vrs.iter().zip(out.iter_mut()) {
+            let Some((column, i)) = Compiled::<M>::LOOKUP.column(vr) else {
+                return false;
+            };
+            let Some(&read) = self.values.column_values(column).get(i) else {
+                return false;
+            };
+            // Finite: an exponent that is not all ones (bits, not a float compare).
+            if read.to_bits() & EXPONENT == EXPONENT {
+                return false;
+            }
+            *value = read;
+        }
+        true
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {

@@ -244,14 +244,12 @@ impl<T> Marked<T> {
         if pointer.is_null() {
             return Err(Refusal::Null);
         }
-        // A foreign pointer need not be aligned: read the mark byte-wise first.
-        let mark = std::ptr::read_unaligned(pointer as *const u64);
-        // The common case first: the owner's kind, and (the header's second word) its model.
-        if mark == owner.kind.mark()
-            && std::ptr::read_unaligned((pointer as *const u64).add(1)) == owner.model
-        {
-            return Ok(&mut *(pointer as *mut Marked<T>));
+        // The common case first.
+        if let Some(object) = Marked::of_owner(pointer, owner) {
+            return Ok(object);
         }
+        // A foreign pointer need not be aligned: read the mark byte-wise.
+        let mark = std::ptr::read_unaligned(pointer as *const u64);
         if mark == FREED {
             return Err(Refusal::Freed);
         }
@@ -266,6 +264,24 @@ impl<T> Marked<T> {
             return Err(Refusal::OtherModel(Foreign { header, kind }));
         }
         Ok(&mut *(pointer as *mut Marked<T>))
+    }
+
+    /// The common case of [`Marked::from_raw`], in two compares: the object of `owner` (its
+    /// kind's mark and, the header's second word, its model), `None` for anything else
+    /// (`from_raw` says why).
+    ///
+    /// # Safety
+    /// As [`Marked::from_raw`], and `pointer` is not NULL.
+    #[inline(always)]
+    pub unsafe fn of_owner<'a>(
+        pointer: *mut std::ffi::c_void,
+        owner: Owner,
+    ) -> Option<&'a mut Marked<T>> {
+        // A foreign pointer need not be aligned: read the words byte-wise.
+        let words = pointer as *const u64;
+        (std::ptr::read_unaligned(words) == owner.kind.mark()
+            && std::ptr::read_unaligned(words.add(1)) == owner.model)
+            .then(|| &mut *(pointer as *mut Marked<T>))
     }
 
     /// Whether `pointer` points to any object of this runtime: a host that passes an object

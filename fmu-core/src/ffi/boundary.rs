@@ -42,7 +42,26 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
 ///
 /// # Safety
 /// `c` is NULL or a pointer the host got from an `fmi2Instantiate`.
+#[inline(always)]
 pub(crate) unsafe fn component<'a, M: Model>(
+    c: fmi2Component,
+    function: &str,
+) -> Option<&'a mut Component<M>> {
+    if !c.is_null() {
+        if let Some(component) = Marked::of_owner(c, Owners::<M>::COMPONENT) {
+            return Some(component);
+        }
+    }
+    other_component::<M>(c, function)
+}
+
+/// [`component`] for anything but the common case (out of line).
+///
+/// # Safety
+/// As [`component`].
+#[cold]
+#[inline(never)]
+unsafe fn other_component<'a, M: Model>(
     c: fmi2Component,
     function: &str,
 ) -> Option<&'a mut Component<M>> {
@@ -61,21 +80,29 @@ pub(crate) unsafe fn component<'a, M: Model>(
     }
 }
 
-/// The `logFmiCall` line of a call, with its arguments, when that category is on.
+/// The `logFmiCall` line of a call, with its arguments, when that category is on (the line
+/// is written out of line: a call without it stays short).
 ///
 /// # Safety
 /// `c` is NULL or a pointer the host got from an `fmi2Instantiate`.
-pub unsafe fn log_call<M: Model>(c: fmi2Component, describe: &dyn Fn() -> String) {
+#[inline(always)]
+pub unsafe fn log_call<M: Model>(c: fmi2Component, describe: impl FnOnce() -> String) {
     if c.is_null() {
         return;
     }
     let owner = Owners::<M>::COMPONENT;
-    if let Ok(component) = Marked::<Instance<M>>::from_raw(c, owner) {
+    if let Some(component) = Marked::<Instance<M>>::of_owner(c, owner) {
         let logger = &component.value.logger;
         if logger.is_enabled(Category::FmiCall) {
-            logger.log(Status::Ok, Category::FmiCall, &describe());
+            log_fmi_call(logger, describe);
         }
     }
+}
+
+#[cold]
+#[inline(never)]
+fn log_fmi_call(logger: &crate::logging::Logger, describe: impl FnOnce() -> String) {
+    logger.log(Status::Ok, Category::FmiCall, &describe());
 }
 
 /// Runs one FMI call on an instance: pointer and call-sequence checks, panic catching, the
@@ -94,6 +121,48 @@ pub(crate) unsafe fn call<M: Model, F: ApiFunction>(
         return status(Status::Error);
     };
     let instance = &mut component.value;
+    if !callable(instance, function) {
+        return refuse_call(instance, function);
+    }
+    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
+        Ok(Ok(s)) => status(s),
+        Ok(Err(error)) => fail(instance, error),
+        Err(payload) => panicked(instance, function, payload),
+    }
+}
+
+/// Whether `function` may be called on `instance`: the standard it was created through, and
+/// its state ([`call`] refuses anything else).
+#[inline(always)]
+fn callable<M: Model, F: ApiFunction>(instance: &Instance<M>, function: F) -> bool {
+    instance.standard == F::STANDARD
+        && function.allowed_mask(instance.interface) & instance.state.bit() != 0
+}
+
+/// The instance behind `c` when `function` may be called on it: the common case of
+/// [`call`]'s checks, for a fast path that cannot fail, panic or compute (a getter's
+/// copy of values); `None` for anything else, which the full call then refuses with its
+/// log line.
+///
+/// # Safety
+/// `c` is NULL or a pointer from an `fmi2Instantiate`.
+#[inline(always)]
+pub(crate) unsafe fn ready<'a, M: Model, F: ApiFunction>(
+    c: fmi2Component,
+    function: F,
+) -> Option<&'a mut Instance<M>> {
+    if c.is_null() {
+        return None;
+    }
+    let instance = &mut Marked::<Instance<M>>::of_owner(c, Owners::<M>::COMPONENT)?.value;
+    callable(instance, function).then_some(instance)
+}
+
+/// The refusal of a call of another standard's function, or in a state that does not allow
+/// it (out of line: the calls that pass stay short).
+#[cold]
+#[inline(never)]
+fn refuse_call<M: Model, F: ApiFunction>(instance: &mut Instance<M>, function: F) -> fmi2Status {
     if instance.standard != F::STANDARD {
         let message = format!(
             "{}: this instance was created through the {} functions (fmi{}Instantiate...), not {}'s",
@@ -108,43 +177,47 @@ pub(crate) unsafe fn call<M: Model, F: ApiFunction>(
         return status(Status::Error);
     }
     let mask = function.allowed_mask(instance.interface);
-    if mask & instance.state.bit() == 0 {
-        let message = if mask == 0 {
-            format!(
-                "{} is not part of {}, which this instance was instantiated for",
-                function.c_name(),
-                instance.interface.name()
-            )
-        } else {
-            format!(
-                "{} is not allowed in state {}",
-                function.c_name(),
-                instance.standard.state_name(instance.state)
-            )
-        };
-        return fail(instance, FmiError::error(message));
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
-        Ok(Ok(s)) => status(s),
-        Ok(Err(error)) => fail(instance, error),
-        Err(payload) => {
-            let message = format!(
-                "{}: internal error ({}); the instance cannot continue, free it",
-                function.c_name(),
-                panic_text(payload.as_ref())
-            );
-            fail(
-                instance,
-                FmiError {
-                    status: Status::Fatal,
-                    message,
-                },
-            )
-        }
-    }
+    let message = if mask == 0 {
+        format!(
+            "{} is not part of {}, which this instance was instantiated for",
+            function.c_name(),
+            instance.interface.name()
+        )
+    } else {
+        format!(
+            "{} is not allowed in state {}",
+            function.c_name(),
+            instance.standard.state_name(instance.state)
+        )
+    };
+    fail(instance, FmiError::error(message))
+}
+
+/// A panic caught in a call: fmi2Fatal and its log line.
+#[cold]
+#[inline(never)]
+fn panicked<M: Model, F: ApiFunction>(
+    instance: &mut Instance<M>,
+    function: F,
+    payload: Box<dyn std::any::Any + Send>,
+) -> fmi2Status {
+    let message = format!(
+        "{}: internal error ({}); the instance cannot continue, free it",
+        function.c_name(),
+        panic_text(payload.as_ref())
+    );
+    fail(
+        instance,
+        FmiError {
+            status: Status::Fatal,
+            message,
+        },
+    )
 }
 
 /// The log line of an error, and the state it moves the instance to.
+#[cold]
+#[inline(never)]
 pub(crate) fn fail<M: Model>(instance: &mut Instance<M>, error: FmiError) -> fmi2Status {
     instance.logger.log(
         error.status,

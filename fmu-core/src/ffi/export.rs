@@ -43,7 +43,7 @@ macro_rules! __fmi2_entry_points {
         $($(
             #[no_mangle]
             pub unsafe extern "C" fn $iname(c: fmi2Component $(, $iarg: $ity)*) -> $iret {
-                $crate::ffi::log_call::<$model>(c, &|| {
+                $crate::ffi::log_call::<$model>(c, move || {
                     format!(
                         concat!(stringify!($iname), "(c = {:?}", $(", ", stringify!($iarg), " = {:?}",)* ")"),
                         c $(, $iarg)*

@@ -1,7 +1,7 @@
 //! `fmi2Get*` and `fmi2Set*`: the host's arrays as slices, then the instance's getter or
 //! setter. The models have Real and Integer (the runtime's `solver`) variables only.
 
-use super::boundary::{call, host_slice, host_slice_mut};
+use super::boundary::{call, host_slice, host_slice_mut, ready, status, MAX_VALUE_REFERENCES};
 use crate::c_types::*;
 use crate::call_sequence::{ApiFunction, Function};
 use crate::instance::{FmiError, FmiResult, Instance};
@@ -9,6 +9,7 @@ use crate::model::Model;
 
 /// # Safety
 /// FMI 2.0 pointer rules.
+#[inline(never)]
 unsafe fn get_values<M: Model, T>(
     c: fmi2Component,
     function: Function,
@@ -26,6 +27,7 @@ unsafe fn get_values<M: Model, T>(
 
 /// # Safety
 /// FMI 2.0 pointer rules.
+#[inline(never)]
 unsafe fn set_values<M: Model, T>(
     c: fmi2Component,
     function: Function,
@@ -49,6 +51,19 @@ pub unsafe fn get_real<M: Model>(
     n: usize,
     values: *mut f64,
 ) -> fmi2Status {
+    // The common case in a few compares (a live instance in a state that allows the call,
+    // the host's arrays there, values up to date, every value reference in the lookup
+    // table, every value finite): a copy, and nothing that can fail, panic or compute.
+    // Anything else takes the full call, which refuses it with its log line.
+    if let Some(instance) = ready::<M, _>(c, Function::GetReal) {
+        if n <= MAX_VALUE_REFERENCES && !vr.is_null() && !values.is_null() {
+            let vrs = std::slice::from_raw_parts(vr, n);
+            let out = std::slice::from_raw_parts_mut(values, n);
+            if instance.read_reals(vrs, out) {
+                return status(Status::Ok);
+            }
+        }
+    }
     get_values(c, Function::GetReal, vr, n, values, Instance::<M>::get_real)
 }
 

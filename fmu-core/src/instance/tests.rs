@@ -617,3 +617,48 @@ fn a_step_never_ends_past_a_defined_stop_time() {
     assert_eq!(inst.integrator.point.at, 0.0105);
     assert!(inst.integrator.derivative_at(0.0105).is_some());
 }
+
+/// fmi2GetReal's fast path ([`Instance::read_reals`]) reads what the full getter reads, or
+/// declines: before the values are computed, for a value reference not in the lookup table
+/// (the runtime's parameters, unknown ones) and for a value that is not finite.
+#[test]
+fn the_getters_fast_path_reads_what_the_full_getter_reads_or_declines() {
+    let decl = &<DrivenPendulum as crate::model::Variables>::DECLARATION;
+    let model_reals: Vec<u32> = Variable::all(decl)
+        .filter(|v| v.is_real() && !v.is_runtime())
+        .map(|v| v.value_reference)
+        .collect();
+    let mut inst = instance(Interface::CoSimulation);
+    let mut fast = vec![0.0; model_reals.len()];
+    assert!(
+        !inst.read_reals(&model_reals, &mut fast),
+        "not computed yet"
+    );
+    let mut inst = initialized(Interface::CoSimulation);
+    // A 1 ms step inside a held step leaves the derivatives to be computed when read.
+    short_steps(&mut inst, 3);
+    inst.do_step(inst.time, 1e-3).unwrap();
+    assert!(
+        !inst.read_reals(&[DER_X2], &mut fast[..1]),
+        "derivatives not computed"
+    );
+    let full = reals(&mut inst, &model_reals);
+    assert!(inst.read_reals(&model_reals, &mut fast));
+    let fast: Vec<u64> = fast.iter().map(|v| v.to_bits()).collect();
+    assert_eq!(fast, full);
+    assert!(inst.read_reals(&[], &mut []));
+    let fixed_step = Variable::all(decl)
+        .find(|v| v.is_real() && v.is_runtime())
+        .expect("the runtime's fixed_step")
+        .value_reference;
+    let mut one = [0.0];
+    assert!(
+        !inst.read_reals(&[fixed_step], &mut one),
+        "runtime parameter"
+    );
+    assert!(!inst.read_reals(&[999], &mut one), "no variable");
+    inst.values.outputs[0] = f64::INFINITY;
+    let y = decl.outputs[0].value_reference;
+    assert!(!inst.read_reals(&[y], &mut one), "not finite");
+    refused(inst.get_real(&[y], &mut one), "is not finite");
+}
