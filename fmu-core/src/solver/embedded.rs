@@ -105,6 +105,13 @@ impl EmbeddedRk {
         }
     }
 
+    /// `rows` rows (at most the pairs' 16) of the stage derivatives' work array, as the work
+    /// array of another method: nothing in them outlives a step.
+    pub fn work_rows(&mut self, rows: usize) -> &mut [f64] {
+        let n = self.stage.len();
+        &mut self.k[..rows * n]
+    }
+
     /// Steps `point` on until it reaches `target`, never past `limit` (>= `target`): the
     /// last step lands exactly on `limit` when it would reach it, else it may end anywhere
     /// past `target`, and `held` is then its polynomial. Each step is taken with the pair of

@@ -138,8 +138,8 @@ pub struct Point {
     pub derivative_known: bool,
 }
 
-/// One instance's integrator: the work arrays of every method, its point, the step it holds
-/// and the work counters.
+/// One instance's integrator: the work arrays of its methods (RK4 borrows rows of the
+/// embedded pairs'), its point, the step it holds and the work counters.
 ///
 /// The integrator's point may lie ahead of the caller's time: an error-controlled step may
 /// end past a communication point, and the points inside it are answered from the step's
@@ -149,7 +149,6 @@ pub struct Point {
 /// as last), and no point whose derivative is not finite is accepted.
 pub struct Integrator {
     embedded: EmbeddedRk,
-    rk4: Rk4,
     carried: Carried,
     statistics: Statistics,
     /// Whether `point` (and `held`) continue the caller's trajectory.
@@ -168,7 +167,6 @@ impl Integrator {
         let n = nominals.len();
         Integrator {
             embedded: EmbeddedRk::new(nominals),
-            rk4: Rk4::new(n),
             carried: Carried::default(),
             statistics: Statistics::default(),
             live: false,
@@ -254,7 +252,8 @@ impl Integrator {
                 self.held.clear();
                 let (from, fixed_step) = (point.at, settings.fixed_step);
                 let (x, derivative) = (&mut point.x, &mut point.derivative);
-                let result = self.rk4.integrate(
+                let work = self.embedded.work_rows(Rk4::ROWS);
+                let result = Rk4::in_rows(work, x.len()).integrate(
                     f,
                     from,
                     target - from,

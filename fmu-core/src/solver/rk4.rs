@@ -3,25 +3,36 @@
 
 use super::{all_finite, axpy, Rhs, SolverFailure, Statistics, MAX_INTERNAL_STEPS};
 
-pub struct Rk4 {
-    k2: Vec<f64>,
-    k3: Vec<f64>,
-    k4: Vec<f64>,
-    stage: Vec<f64>,
-    next: Vec<f64>,
-    end: Vec<f64>,
+/// Classical RK4's work arrays: `ROWS` rows of the state's length in a work array the
+/// integrator lends it (rows of the embedded pairs' stage derivatives, which no RK4 step
+/// needs), so that an instance holds no arrays for a method it may never use.
+pub struct Rk4<'a> {
+    k2: &'a mut [f64],
+    k3: &'a mut [f64],
+    k4: &'a mut [f64],
+    stage: &'a mut [f64],
+    next: &'a mut [f64],
+    end: &'a mut [f64],
 }
 
-impl Rk4 {
-    pub fn new(dimension: usize) -> Rk4 {
-        let v = || vec![0.0; dimension];
+impl<'a> Rk4<'a> {
+    /// Rows of the work array RK4 takes.
+    pub const ROWS: usize = 6;
+
+    /// RK4 for `dimension` states in `work` (at least [`Rk4::ROWS`] rows of `dimension`).
+    pub fn in_rows(work: &'a mut [f64], dimension: usize) -> Rk4<'a> {
+        let (k2, rest) = work.split_at_mut(dimension);
+        let (k3, rest) = rest.split_at_mut(dimension);
+        let (k4, rest) = rest.split_at_mut(dimension);
+        let (stage, rest) = rest.split_at_mut(dimension);
+        let (next, rest) = rest.split_at_mut(dimension);
         Rk4 {
-            k2: v(),
-            k3: v(),
-            k4: v(),
-            stage: v(),
-            next: v(),
-            end: v(),
+            k2,
+            k3,
+            k4,
+            stage,
+            next,
+            end: &mut rest[..dimension],
         }
     }
 
