@@ -265,35 +265,69 @@ impl Duals {
 /// until then, so an input is constant over a step unless the host says otherwise). The
 /// values u themselves are the instance's inputs; a step moves the expansion point on.
 pub struct InputPolynomials {
-    /// `derivatives[k - 1][i]`: the k-th time derivative of input i.
-    pub derivatives: [Vec<f64>; MAX_DERIVATIVE_ORDER],
-    /// The inputs at the time last evaluated (a work array).
-    at: Vec<f64>,
-    /// The values and first derivatives at the start of the current step, to return to.
-    start_values: Vec<f64>,
-    start_first: Vec<f64>,
+    /// Five arrays with one element per input, one after the other in one allocation: the
+    /// first and the second time derivatives, the inputs at the time last evaluated (a work
+    /// array), and the values and first derivatives at the start of the current step, to
+    /// return to.
+    arrays: Vec<f64>,
 }
+
+/// The arrays of [`InputPolynomials`].
+const ARRAYS: usize = 5;
 
 impl InputPolynomials {
     pub fn new(inputs: usize) -> InputPolynomials {
         InputPolynomials {
-            derivatives: std::array::from_fn(|_| vec![0.0; inputs]),
-            at: vec![0.0; inputs],
-            start_values: vec![0.0; inputs],
-            start_first: vec![0.0; inputs],
+            arrays: vec![0.0; ARRAYS * inputs],
         }
+    }
+
+    fn inputs(&self) -> usize {
+        self.arrays.len() / ARRAYS
+    }
+
+    /// The first and second time derivatives of the inputs: `[first, second][k - 1][i]` is
+    /// the k-th time derivative of input i.
+    pub fn derivatives(&self) -> [&[f64]; MAX_DERIVATIVE_ORDER] {
+        let n = self.inputs();
+        [&self.arrays[..n], &self.arrays[n..2 * n]]
+    }
+
+    /// Every input's first time derivative, then every input's second: what
+    /// `fmi2SetRealInputDerivatives` sets.
+    pub fn derivatives_mut(&mut self) -> &mut [f64] {
+        let n = self.inputs();
+        &mut self.arrays[..MAX_DERIVATIVE_ORDER * n]
+    }
+
+    /// The `order`-th time derivative (1 or 2) of input `i`.
+    pub fn derivative_mut(&mut self, order: usize, i: usize) -> Option<&mut f64> {
+        let n = self.inputs();
+        (i < n && (1..=MAX_DERIVATIVE_ORDER).contains(&order))
+            .then(|| &mut self.arrays[(order - 1) * n + i])
+    }
+
+    /// The five arrays, in the order of the field's description.
+    fn all_mut(&mut self) -> [&mut [f64]; ARRAYS] {
+        let n = self.inputs();
+        let (first, rest) = self.arrays.split_at_mut(n);
+        let (second, rest) = rest.split_at_mut(n);
+        let (at, rest) = rest.split_at_mut(n);
+        let (start_values, start_first) = rest.split_at_mut(n);
+        [first, second, at, start_values, start_first]
     }
 
     /// Back to constant inputs.
     pub fn clear(&mut self) {
-        for order in &mut self.derivatives {
-            order.fill(0.0);
-        }
+        self.derivatives_mut().fill(0.0);
     }
 
     /// Whether no input derivative is set: the inputs are constant over a step.
     pub fn is_constant(&self) -> bool {
-        self.derivatives.iter().flatten().all(|d| *d == 0.0)
+        let n = self.inputs();
+        self.arrays[..MAX_DERIVATIVE_ORDER * n]
+            .iter()
+            .all(|d| *d == 0.0)
     }
 
     /// The inputs `s` seconds after the expansion point, where they are `values`.
@@ -301,23 +335,25 @@ impl InputPolynomials {
         if self.is_constant() {
             return values;
         }
-        let [first, second] = &self.derivatives;
-        for (i, at) in self.at.iter_mut().enumerate() {
+        let [first, second, at, ..] = self.all_mut();
+        for (i, at) in at.iter_mut().enumerate() {
             *at = values[i] + s * (first[i] + 0.5 * s * second[i]);
         }
-        &self.at
+        at
     }
 
     /// Remembers the inputs at the start of a step, for [`InputPolynomials::undo_step`].
     pub fn begin_step(&mut self, values: &[f64]) {
-        self.start_values.copy_from_slice(values);
-        self.start_first.copy_from_slice(&self.derivatives[0]);
+        let [first, _, _, start_values, start_first] = self.all_mut();
+        start_values.copy_from_slice(values);
+        start_first.copy_from_slice(first);
     }
 
     /// Back to the inputs at the start of the step (a step that is not kept).
     pub fn undo_step(&mut self, values: &mut [f64]) {
-        values.copy_from_slice(&self.start_values);
-        self.derivatives[0].copy_from_slice(&self.start_first);
+        let [first, _, _, start_values, start_first] = self.all_mut();
+        values.copy_from_slice(start_values);
+        first.copy_from_slice(start_first);
     }
 
     /// Moves the expansion point `s` seconds on: the values and first derivatives follow the
@@ -326,7 +362,7 @@ impl InputPolynomials {
         if self.is_constant() {
             return;
         }
-        let [first, second] = &mut self.derivatives;
+        let [first, second, ..] = self.all_mut();
         for (i, value) in values.iter_mut().enumerate() {
             *value += s * (first[i] + 0.5 * s * second[i]);
             first[i] += s * second[i];
@@ -406,12 +442,16 @@ mod tests {
         let mut polynomials = InputPolynomials::new(2);
         let mut values = [1.0, -2.0];
         assert_eq!(polynomials.evaluate(&values, 0.5), [1.0, -2.0]);
-        polynomials.derivatives[0] = vec![2.0, 0.0];
-        polynomials.derivatives[1] = vec![0.0, 4.0];
+        polynomials
+            .derivatives_mut()
+            .copy_from_slice(&[2.0, 0.0, 0.0, 4.0]);
         assert_eq!(polynomials.evaluate(&values, 0.5), [2.0, -1.5]);
         polynomials.advance(&mut values, 0.5);
         assert_eq!(values, [2.0, -1.5]);
-        assert_eq!(polynomials.derivatives[0], [2.0, 2.0]);
+        assert_eq!(polynomials.derivatives()[0], [2.0, 2.0]);
+        assert_eq!(polynomials.derivative_mut(2, 1).copied(), Some(4.0));
+        assert_eq!(polynomials.derivative_mut(3, 1), None);
+        assert_eq!(polynomials.derivative_mut(1, 2), None);
         // The same parabola about the new point: u(1) = -2 + 2 * 1^2 = 0.
         assert_eq!(polynomials.evaluate(&values, 0.5)[1], 0.0);
         polynomials.clear();

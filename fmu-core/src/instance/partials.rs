@@ -108,7 +108,9 @@ impl<M: Model> Instance<M> {
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
             if let (Slot::Input(i), Ok(order)) = (self.slot(F, vr)?, derivative_order(F, order, vr))
             {
-                let known = &mut self.input_polynomials.derivatives[order - 1][i];
+                let Some(known) = self.input_polynomials.derivative_mut(order, i) else {
+                    continue;
+                };
                 if known.to_bits() != value.to_bits() {
                     // The right-hand side ahead changes: the integration starts afresh here.
                     *known = value;
@@ -135,7 +137,7 @@ impl<M: Model> Instance<M> {
         }
         self.compute();
         let v = &self.values;
-        let [first, second] = &self.input_polynomials.derivatives;
+        let [first, second] = self.input_polynomials.derivatives();
         let duals = self
             .duals
             .get_or_insert_with(|| Box::new(Duals::new(&M::DECLARATION)));

@@ -34,9 +34,10 @@ impl<M: Model> Instance<M> {
                 declared[i].rule.check_value(v)
             });
         }
-        for order in &mut self.input_polynomials.derivatives {
-            f.reals("input derivatives", order);
-        }
+        f.reals(
+            "input derivatives",
+            self.input_polynomials.derivatives_mut(),
+        );
         f.reals("states", &mut self.values.states);
         for (value, declared) in self.values.outputs.iter_mut().zip(decl.outputs) {
             if declared.initial.is_exact() {
