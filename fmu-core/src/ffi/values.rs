@@ -53,16 +53,21 @@ pub unsafe fn get_real<M: Model>(
 ) -> fmi2Status {
     // The common case in a few compares (a live instance in a state that allows the call,
     // the host's arrays there, values up to date, every value reference in the lookup
-    // table, every value finite): a copy, and nothing that can fail, panic or compute.
-    // Anything else takes the full call, which refuses it with its log line.
-    if let Some(instance) = ready::<M, _>(c, Function::GetReal) {
-        if n <= MAX_VALUE_REFERENCES && !vr.is_null() && !values.is_null() {
-            let vrs = std::slice::from_raw_parts(vr, n);
-            let out = std::slice::from_raw_parts_mut(values, n);
-            if instance.read_reals(vrs, out) {
-                return status(Status::Ok);
+    // table, every value finite): a copy, and nothing that can fail or compute. Anything
+    // else takes the full call, which refuses it with its log line.
+    let copied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        match ready::<M, _>(c, Function::GetReal) {
+            Some(instance) if n <= MAX_VALUE_REFERENCES && !vr.is_null() && !values.is_null() => {
+                let vrs = std::slice::from_raw_parts(vr, n);
+                let out = std::slice::from_raw_parts_mut(values, n);
+                instance.read_reals(vrs, out)
             }
+            _ => false,
         }
+    }))
+    .unwrap_or(false);
+    if copied {
+        return status(Status::Ok);
     }
     get_values(c, Function::GetReal, vr, n, values, Instance::<M>::get_real)
 }
