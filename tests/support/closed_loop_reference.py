@@ -20,9 +20,15 @@ import reference_manipulator as manipulator
 import reference_quadrotor as quadrotor
 
 
+# K of the pendulum's LQR, designed once: a Riccati solve per call (~25 ms) was most of the
+# time of a 10 000-step reference loop.
+PENDULUM_LQR_GAINS = pendulum_lqr_design.lqr_gains()
+PENDULUM_LQR_GAINS.setflags(write=False)
+
+
 def pendulum_lqr(x: np.ndarray, q1_ref: float, tau_max: float = 100.0) -> dict[str, float]:
     """tau = -K (x - x_ref), x_ref = (q1_ref, 0, ...), clipped to +-tau_max."""
-    gains = pendulum_lqr_design.lqr_gains()
+    gains = PENDULUM_LQR_GAINS
     error = np.array(x, dtype=float)
     error[0] -= q1_ref
     return {"tau": float(np.clip(-gains @ error, -tau_max, tau_max))}
