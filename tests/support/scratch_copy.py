@@ -8,6 +8,13 @@ cargo-fmu, the crate outside the repository), so that the dependencies compile o
 `target/tools` (cargo-zigbuild, Zig) and `target/venv` are the checkout's (links); the copy's
 `cargo xtask venv` points the environment's `fmu_sweep.pth` at the copy: it is pointed back
 when the tests end.
+
+Before the first scratch build, the compiled crates.io dependencies (nalgebra, num-dual, clap,
+syn, ...) are copied from the checkout's target into the scratch target (`copy_registry_builds`),
+so that the scratch builds compile only the workspace's own crates: a crates.io package is the
+same source at the same path for both, so cargo takes the copied build as fresh. The
+workspace's crates are never copied: cargo keeps a crate fresh across a moved workspace, and
+build-fmu's `env!("CARGO_MANIFEST_DIR")` would then still name the checkout.
 """
 
 from __future__ import annotations
@@ -17,6 +24,7 @@ import shutil
 import subprocess
 import sys
 import time
+import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -66,6 +74,41 @@ def tracked_files(root: Path) -> list[str]:
     return [f for f in listed.split("\0") if f and not f.startswith("target/") and (root / f).is_file()]
 
 
+def registry_packages(lock: Path) -> set[str]:
+    """The packages of `Cargo.lock` that come from a registry (a `source`), not the workspace."""
+    with lock.open("rb") as f:
+        return {p["name"] for p in tomllib.load(f)["package"] if "source" in p}
+
+
+def copy_registry_builds(source: Path, destination: Path, packages: set[str]) -> None:
+    """Copies the compiled units of `packages` from each profile folder of the target `source`
+    (`debug`, `runner`, `release`, `<triple>/release`, ...) into the same place under
+    `destination`, leaving what is there alone. A unit is a
+    `.fingerprint/<package>-<hash>` folder with its `build/<package>-<hash>` folder and its
+    `deps/*-<hash>.*` files. The fuzz builds (other flags) and the scratch itself are skipped."""
+    skipped = {"exporter", "fuzz", "fuzz-asan", "tools", "venv"}
+    fingerprints = [f for f in [*source.glob("*/.fingerprint"), *source.glob("*/*/.fingerprint")]
+                    if f.relative_to(source).parts[0] not in skipped]
+    for fingerprint in fingerprints:
+        profile = fingerprint.parent
+        into = destination / profile.relative_to(source)
+        hashes = set()
+        for unit in fingerprint.iterdir():
+            package, _, unit_hash = unit.name.rpartition("-")
+            if package not in packages:
+                continue
+            hashes.add(unit_hash)
+            for folder in (unit, profile / "build" / unit.name):
+                if folder.is_dir() and not (into / folder.relative_to(profile)).exists():
+                    shutil.copytree(folder, into / folder.relative_to(profile), symlinks=True)
+        deps = profile / "deps"
+        if deps.is_dir():
+            (into / "deps").mkdir(parents=True, exist_ok=True)
+            for artefact in deps.iterdir():
+                if artefact.name.split(".")[0].rpartition("-")[2] in hashes and not (into / "deps" / artefact.name).exists():
+                    shutil.copy2(artefact, into / "deps" / artefact.name)
+
+
 def copy_repository(destination: Path) -> None:
     if destination.exists():
         shutil.rmtree(destination)
@@ -81,6 +124,7 @@ def scratch():
     root = SCRATCH / "repo"
     copy_repository(root)
     (root / "target").symlink_to(target, target_is_directory=True)
+    copy_registry_builds(TARGET, target, registry_packages(root / "Cargo.lock"))
     # The environment and the pinned tools of the glibc 2.17 build are the checkout's.
     for link, real in [(target / "venv", VENV), (target / "tools", TARGET / "tools")]:
         if link.is_symlink():
