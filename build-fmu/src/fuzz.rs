@@ -89,7 +89,15 @@ fn parse_done(log: &str) -> Option<(u64, u64)> {
     Some((runs, seconds))
 }
 
-fn build(triple: &str, kind: Build) -> Result<(), String> {
+/// Builds the targets (`kind.directory()/<host>/release/<target>`); `run` does too, so this
+/// only lets a caller build them earlier, beside other work.
+pub fn build(kind: Build) -> Result<(), String> {
+    if kind == Build::AddressSanitizer && !nightly_available() {
+        return Err(format!(
+            "--asan needs the {NIGHTLY} toolchain (rustup toolchain install {NIGHTLY})"
+        ));
+    }
+    let triple = host_triple()?;
     let mut command = match kind {
         Build::Stable => {
             Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string()))
@@ -116,11 +124,12 @@ fn build(triple: &str, kind: Build) -> Result<(), String> {
             .env("CARGO_TARGET_DIR", kind.directory())
             .args([
                 "build",
+                "--quiet",
                 "--release",
                 "--locked",
                 "--bins",
                 "--target",
-                triple,
+                &triple,
             ]),
         "cargo build of the fuzz targets",
     )
@@ -168,13 +177,8 @@ fn run_target(
 
 /// Builds the targets, then runs each of `selected` for `seconds` from its kept corpus.
 pub fn run(seconds: u32, selected: &[&'static str], kind: Build) -> Result<Vec<Report>, String> {
-    if kind == Build::AddressSanitizer && !nightly_available() {
-        return Err(format!(
-            "--asan needs the {NIGHTLY} toolchain (rustup toolchain install {NIGHTLY})"
-        ));
-    }
+    build(kind)?;
     let triple = host_triple()?;
-    build(&triple, kind)?;
     let binaries = kind.directory().join(&triple).join("release");
     let mut reports = Vec::new();
     for &target in selected {

@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::time::{Duration, Instant};
 
 use sha2::{Digest, Sha256};
 
@@ -103,56 +104,142 @@ fn readme_figures_mode(pytest_args: &[String], update_readme: bool) -> Option<&'
     }
 }
 
+/// The stages of a run and their wall times, printed when the run ends (passed or not), so that
+/// a CI log says where its minutes went. A stage that runs beside others is marked so.
+struct Stages(Vec<(String, Duration)>);
+
+impl Stages {
+    fn time<T>(
+        &mut self,
+        name: &str,
+        stage: impl FnOnce() -> Result<T, String>,
+    ) -> Result<T, String> {
+        let started = Instant::now();
+        let result = stage();
+        self.0.push((name.to_string(), started.elapsed()));
+        result
+    }
+
+    /// The result of a stage that ran in `handle` beside the ones in between.
+    fn joined<T>(
+        &mut self,
+        name: &str,
+        handle: std::thread::ScopedJoinHandle<'_, (Result<T, String>, Duration)>,
+    ) -> Result<T, String> {
+        let (result, took) = handle
+            .join()
+            .map_err(|_| format!("{name}: its thread panicked"))?;
+        self.0.push((format!("{name} (beside the builds)"), took));
+        result
+    }
+
+    fn print(&self, total: Duration) {
+        println!("\ncargo xtask test, wall time per stage:");
+        for (name, took) in &self.0 {
+            println!("{:>8.1} s  {name}", took.as_secs_f64());
+        }
+        println!("{:>8.1} s  in all", total.as_secs_f64());
+    }
+}
+
+fn timed<T>(stage: impl FnOnce() -> T) -> (T, Duration) {
+    let started = Instant::now();
+    (stage(), started.elapsed())
+}
+
 pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
+    let started = Instant::now();
+    let mut stages = Stages(Vec::new());
+    let result = run_stages(&mut stages, pytest_args, update_readme);
+    stages.print(started.elapsed());
+    result
+}
+
+fn run_stages(
+    stages: &mut Stages,
+    pytest_args: &[String],
+    update_readme: bool,
+) -> Result<(), String> {
     let root = workspace_root();
-    ensure_chromium()?;
-    run_command(
-        cargo().args(["test", "--workspace", "--quiet"]),
-        "cargo test --workspace",
-    )?;
-    let build = fmu_packager::toolchain::Build::select(false);
-    let fmu_dir = target_dir().join("fmu");
-    crate::package(&crate::models::shipped(), &fmu_dir, &build)?;
-    let test_fmu_dir = target_dir().join("fmu-test");
-    crate::package(&crate::models::test_only(), &test_fmu_dir, &build)?;
-    let systems: Vec<&'static crate::systems::System> = crate::systems::SYSTEMS.iter().collect();
-    let ssp_dir = target_dir().join("ssp");
-    crate::write_systems(&systems, &fmu_dir, &ssp_dir)?;
-    let python = python_environment(&root)?;
-    crate::header_check::run(&python)?;
-    let (roots_variable, roots) = crate::old_distro::prepare()?.environment();
-    let mut pytest = Command::new(&python);
-    let project = crate::workspace::project();
-    if let Some(zig) = build.zig(&project)? {
-        // The old-distribution test compiles its C host for glibc 2.17 with `zig cc`.
+    stages.time("headless Chromium", ensure_chromium)?;
+    // The scope joins every thread before it returns, also when a stage fails.
+    std::thread::scope(|scope| {
+        // Mostly downloads (pip, debootstrap on a first run): beside the cargo builds.
+        let environment = scope.spawn(|| timed(|| python_environment(&root)));
+        let distro = scope.spawn(|| timed(crate::old_distro::prepare));
+        stages.time("cargo test --workspace", || {
+            run_command(
+                cargo().args(["test", "--workspace", "--quiet"]),
+                "cargo test --workspace",
+            )
+        })?;
+        let build = fmu_packager::toolchain::Build::select(false);
+        let fmu_dir = target_dir().join("fmu");
+        let test_fmu_dir = target_dir().join("fmu-test");
+        let ssp_dir = target_dir().join("ssp");
+        stages.time("packaging (models, test models, systems)", || {
+            crate::package(&crate::models::shipped(), &fmu_dir, &build)?;
+            crate::package(&crate::models::test_only(), &test_fmu_dir, &build)?;
+            let systems: Vec<&'static crate::systems::System> =
+                crate::systems::SYSTEMS.iter().collect();
+            crate::write_systems(&systems, &fmu_dir, &ssp_dir)
+        })?;
+        let python = stages.joined("Python environment", environment)?;
+        stages.time("header check", || crate::header_check::run(&python))?;
+        let (roots_variable, roots) = stages.joined("Debian roots", distro)?.environment();
+        // The fuzz targets compile while pytest runs, which leaves a core idle most of the time;
+        // the timed fuzzing itself runs after it.
+        let nightly = crate::fuzz::nightly_available();
+        let fuzz_builds = scope.spawn(move || {
+            timed(|| -> Result<(), String> {
+                crate::fuzz::build(crate::fuzz::Build::Stable)?;
+                if nightly {
+                    crate::fuzz::build(crate::fuzz::Build::AddressSanitizer)?;
+                }
+                Ok(())
+            })
+        });
+        let mut pytest = Command::new(&python);
+        let project = crate::workspace::project();
+        if let Some(zig) = build.zig(&project)? {
+            // The old-distribution test compiles its C host for glibc 2.17 with `zig cc`.
+            pytest
+                .env("ZIG", zig)
+                .env("ZIG_GLOBAL_CACHE_DIR", project.zig_cache());
+        }
         pytest
-            .env("ZIG", zig)
-            .env("ZIG_GLOBAL_CACHE_DIR", project.zig_cache());
-    }
-    pytest
-        .current_dir(&root)
-        .env(roots_variable, roots)
-        .env("FMU_DIR", &fmu_dir)
-        .env("FMU_TEST_DIR", &test_fmu_dir)
-        .env("SSP_DIR", &ssp_dir)
-        .env_remove("README_FIGURES")
-        // -rs: every skip prints its reason.
-        .args([
-            "-m",
-            "pytest",
-            "tests",
-            "-q",
-            "-rs",
-            "-p",
-            "no:cacheprovider",
-        ])
-        .args(pytest_args);
-    if let Some(mode) = readme_figures_mode(pytest_args, update_readme) {
-        pytest.env("README_FIGURES", mode);
-    }
-    run_command(&mut pytest, "pytest tests")?;
-    // A bounded fuzzing run of every target, and one under AddressSanitizer where the
-    // nightly toolchain is installed; their figures join those pytest wrote.
+            .current_dir(&root)
+            .env(roots_variable, roots)
+            .env("FMU_DIR", &fmu_dir)
+            .env("FMU_TEST_DIR", &test_fmu_dir)
+            .env("SSP_DIR", &ssp_dir)
+            .env_remove("README_FIGURES")
+            // -rs: every skip prints its reason.
+            .args([
+                "-m",
+                "pytest",
+                "tests",
+                "-q",
+                "-rs",
+                "-p",
+                "no:cacheprovider",
+            ])
+            .args(pytest_args);
+        if let Some(mode) = readme_figures_mode(pytest_args, update_readme) {
+            pytest.env("README_FIGURES", mode);
+        }
+        stages.time("pytest tests", || run_command(&mut pytest, "pytest tests"))?;
+        stages.joined("fuzz target builds", fuzz_builds)?;
+        stages.time("fuzzing", || {
+            fuzz_and_write_figures(&python, nightly, update_readme)
+        })
+    })
+}
+
+/// A bounded fuzzing run of every target, and one under AddressSanitizer where the nightly
+/// toolchain is installed; their figures join those pytest wrote.
+fn fuzz_and_write_figures(python: &Path, nightly: bool, update_readme: bool) -> Result<(), String> {
+    let root = workspace_root();
     let reports = crate::fuzz::run(
         crate::fuzz::DEFAULT_SECONDS,
         crate::fuzz::TARGETS,
@@ -161,7 +248,7 @@ pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
     let figures = target_dir().join("robustness-figures.md");
     let mut text = std::fs::read_to_string(&figures).unwrap_or_default();
     let mut fuzzing_lines = crate::fuzz::figures_line(&reports);
-    if crate::fuzz::nightly_available() {
+    if nightly {
         let asan = crate::fuzz::run(
             crate::fuzz::DEFAULT_SECONDS,
             crate::fuzz::TARGETS,
@@ -182,7 +269,7 @@ pub fn run(pytest_args: &[String], update_readme: bool) -> Result<(), String> {
         std::fs::write(&fuzzing, &fuzzing_lines)
             .map_err(|e| format!("{}: {e}", fuzzing.display()))?;
         run_command(
-            Command::new(&python)
+            Command::new(python)
                 .current_dir(&root)
                 .args(["tests/support/readme_figures.py", "write", "fuzzing"])
                 .arg(&fuzzing),
