@@ -129,7 +129,7 @@ impl Stages {
         let (result, took) = handle
             .join()
             .map_err(|_| format!("{name}: its thread panicked"))?;
-        self.0.push((format!("{name} (beside the builds)"), took));
+        self.0.push((name.to_string(), took));
         result
     }
 
@@ -184,9 +184,11 @@ fn run_stages(
                 crate::systems::SYSTEMS.iter().collect();
             crate::write_systems(&systems, &fmu_dir, &ssp_dir)
         })?;
-        let python = stages.joined("Python environment", environment)?;
+        let python = stages.joined("Python environment (beside the cargo builds)", environment)?;
         stages.time("header check", || crate::header_check::run(&python))?;
-        let (roots_variable, roots) = stages.joined("Debian roots", distro)?.environment();
+        let (roots_variable, roots) = stages
+            .joined("Debian roots (beside the cargo builds)", distro)?
+            .environment();
         // The fuzz targets compile while pytest runs, which leaves a core idle most of the time;
         // the timed fuzzing itself runs after it.
         let nightly = crate::fuzz::nightly_available();
@@ -229,7 +231,7 @@ fn run_stages(
             pytest.env("README_FIGURES", mode);
         }
         stages.time("pytest tests", || run_command(&mut pytest, "pytest tests"))?;
-        stages.joined("fuzz target builds", fuzz_builds)?;
+        stages.joined("fuzz target builds (beside pytest)", fuzz_builds)?;
         stages.time("fuzzing", || {
             fuzz_and_write_figures(&python, nightly, update_readme)
         })
