@@ -16,6 +16,8 @@ macro_rules! export_fmi2 {
             use $crate::c_types::*;
             /// The model these entry points export: how a packager that links the crate finds
             /// its declaration (`fmu-packager`'s runner names `<crate>::fmi2_entry_points::ExportedModel`).
+            // A model exported inside a private module (fmu-core's own tests) leaves it unused.
+            #[allow(dead_code, private_interfaces)]
             pub type ExportedModel = $model;
             $crate::fmi2_api!($crate::__fmi2_entry_points, [$model]);
         }

@@ -628,7 +628,7 @@ fn the_getters_fast_path_reads_what_the_full_getter_reads_or_declines() {
         .filter(|v| v.is_real() && !v.is_runtime())
         .map(|v| v.value_reference)
         .collect();
-    let mut inst = instance(Interface::CoSimulation);
+    let inst = instance(Interface::CoSimulation);
     let mut fast = vec![0.0; model_reals.len()];
     assert!(
         !inst.read_reals(&model_reals, &mut fast),
