@@ -84,12 +84,14 @@ def write_csv(samples: Samples, path: Path) -> None:
             writer.writerow([repr(float(x)) for x in row])
 
 
-def check(target: Target, samples: Samples, runner=None) -> list[str]:
+def check(target: Target, samples: Samples, refusals=None) -> list[str]:
     """Every problem of the samples, as lines naming row, column, value and rule; [] if none.
 
     Static rules first (names, types, the XML's bounds); then, for the rows that pass them,
-    each row as the run would set it, through ``runner`` (a ``simulate.Runner``; made here
-    when not given): the FMU's refusal is the rule."""
+    each row as the run would set it: ``refusals(rows)`` gives, for each row number in
+    ``rows``, the FMU's refusal of that row (``simulate.Runner.check``: (column or None,
+    the FMU's log line), or None), in order. A sweep computes them where it runs (its
+    workers, or its own Runner); by default a Runner is made here."""
     problems = []
     if len(set(samples.columns)) != len(samples.columns):
         repeated = sorted({c for c in samples.columns if samples.columns.count(c) > 1})
@@ -117,26 +119,30 @@ def check(target: Target, samples: Samples, runner=None) -> list[str]:
                 bad = True
         if not bad:
             static_ok.append(i)
-    if runner is None:
+    if not static_ok:
+        return problems
+    for i, refusal in zip(static_ok, (refusals or _refusals_here(target, samples))(static_ok)):
+        if refusal is not None:
+            column, text = refusal
+            where = f"column '{column}' = {float(samples.values[i][samples.columns.index(column)])!r}" if column else "the row's values together"
+            problems.append(f"{samples.row_label(i)}, {where}: refused by the FMU: {text}")
+        elif not all(math.isfinite(x) for x in samples.values[i]):
+            column = samples.columns[int(np.flatnonzero(~np.isfinite(samples.values[i]))[0])]
+            problems.append(f"{samples.row_label(i)}, column '{column}': a value must be a finite number")
+    return problems
+
+
+def _refusals_here(target: Target, samples: Samples):
+    def refusals(rows: list[int]) -> list:
         from .simulate import Runner
 
         runner = Runner(target, samples.columns)
-        close = runner.close
-    else:
-        close = lambda: None  # noqa: E731
-    try:
-        for i in static_ok:
-            refusal = runner.check(samples.values[i])
-            if refusal is not None:
-                column, text = refusal
-                where = f"column '{column}' = {float(samples.values[i][samples.columns.index(column)])!r}" if column else "the row's values together"
-                problems.append(f"{samples.row_label(i)}, {where}: refused by the FMU: {text}")
-            elif not all(math.isfinite(x) for x in samples.values[i]):
-                column = samples.columns[int(np.flatnonzero(~np.isfinite(samples.values[i]))[0])]
-                problems.append(f"{samples.row_label(i)}, column '{column}': a value must be a finite number")
-    finally:
-        close()
-    return problems
+        try:
+            return [runner.check(samples.values[i].tolist()) for i in rows]
+        finally:
+            runner.close()
+
+    return refusals
 
 
 @dataclass(frozen=True)

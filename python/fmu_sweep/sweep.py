@@ -20,6 +20,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import pickle
 import shutil
 import sys
 import tempfile
@@ -85,13 +86,32 @@ class SweepPlugin(WorkerPlugin):
         return state
 
 
-def run_chunk(plugin_name: str, chunk: list[tuple[int, list[float]]]) -> list[dict]:
-    """The task each worker runs: a few samples in a row on its reused instances."""
+def _runner(plugin_name: str) -> tuple[Runner, Plan]:
     from distributed import get_worker
 
     plugin = get_worker().plugins[plugin_name]
-    runner = plugin.runner()
-    return [runner.run(sample, values, plugin.plan) for sample, values in chunk]
+    return plugin.runner(), plugin.plan
+
+
+# A task takes its samples as two arrays (numbers, values) and returns its results pickled
+# into one bytes object: dask then moves one frame each way, where a list of rows would be
+# walked item by item (sized, and serialized value by value) in the worker, the scheduler
+# and the client, which share the cores the runs need.
+
+
+def run_chunk(plugin_name: str, numbers: np.ndarray, values: np.ndarray) -> bytes:
+    """The task each worker runs: a few samples in a row on its reused instances; their
+    rows, pickled."""
+    runner, plan = _runner(plugin_name)
+    rows = [runner.run(int(i), row.tolist(), plan) for i, row in zip(numbers, values)]
+    return pickle.dumps(rows, protocol=pickle.HIGHEST_PROTOCOL)
+
+
+def check_chunk(plugin_name: str, numbers: np.ndarray, values: np.ndarray) -> bytes:
+    """The checks before any run, on the workers: the FMUs' refusal of each sample
+    (``Runner.check``), in order, on the instances the runs then reuse; pickled."""
+    runner, _ = _runner(plugin_name)
+    return pickle.dumps([runner.check(row.tolist()) for row in values], protocol=pickle.HIGHEST_PROTOCOL)
 
 
 def _schema(samples: Samples, plan: Plan):
@@ -247,7 +267,10 @@ def run_sweep(
     on_result=None,
 ) -> Report:
     """Runs every sample not yet in ``out`` and writes ``out``; raises SampleError, before
-    any run, when a sample is refused (unless ``skip_refused``: then it is a ``refused`` row)."""
+    any run, when a sample is refused (unless ``skip_refused``: then it is a ``refused`` row).
+
+    The checks and the runs happen in the same place: serially on one Runner, or on the
+    cluster in two phases (every check has come back before the first run is sent)."""
     for metric in plan.metrics:
         if target.resolve(metric.variable) is None:
             raise SampleError([f"metric '{metric.text}': no variable '{metric.variable}' in {target.name}"])
@@ -256,51 +279,76 @@ def run_sweep(
             raise SampleError([f"trajectory '{name}': no variable of that name in {target.name}"])
     if not (plan.step > 0 and plan.stop_time > 0 and math.isfinite(plan.stop_time)):
         raise SampleError([f"--stop-time {plan.stop_time} and --step {plan.step} must be positive"])
-    problems = check(target, samples)
-    refused: dict[int, str] = {}
-    if problems and not skip_refused:
-        raise SampleError(problems)
-    for line in problems:
-        if "(sample " not in line:
-            raise SampleError(problems)  # a header problem refuses every row
-        refused[int(line.split("(sample ", 1)[1].split(")", 1)[0])] = line
-    store = _Store(out, samples, plan, target, resume)
-    skipped = len(store.rows)
-    for i, line in refused.items():
-        if i not in store.rows:
-            store.add({"sample": i, "status": "refused", "message": line, "t_end": math.nan,
-                       "do_step_s": math.nan, "wall_time_s": math.nan, "worker": ""})
-    todo = [i for i in range(len(samples)) if i not in store.rows]
-    started = time.perf_counter()
-    bar = _progress(len(todo), progress)
-
-    def take(row):
-        if store.add(row):
-            bar.update(1)
-            if on_result is not None:
-                on_result(row)
-
-    workers_used = 1
+    where = _Here(target, samples, plan) if serial else _Cluster(target, samples, plan, workers, scheduler, client, chunk_size)
     try:
-        if serial:
-            runner = Runner(target, samples.columns)
-            try:
-                for i in todo:
-                    take(runner.run(i, samples.values[i].tolist(), plan))
-            finally:
-                runner.close()
-        elif todo:
-            workers_used = _run_distributed(target, samples, plan, todo, take, workers, scheduler, client, chunk_size)
+        problems = check(target, samples, where.refusals)
+        refused: dict[int, str] = {}
+        if problems and not skip_refused:
+            raise SampleError(problems)
+        for line in problems:
+            if "(sample " not in line:
+                raise SampleError(problems)  # a header problem refuses every row
+            refused[int(line.split("(sample ", 1)[1].split(")", 1)[0])] = line
+        store = _Store(out, samples, plan, target, resume)
+        skipped = len(store.rows)
+        for i, line in refused.items():
+            if i not in store.rows:
+                store.add({"sample": i, "status": "refused", "message": line, "t_end": math.nan,
+                           "do_step_s": math.nan, "wall_time_s": math.nan, "worker": ""})
+        todo = [i for i in range(len(samples)) if i not in store.rows]
+        started = time.perf_counter()
+        bar = _progress(len(todo), progress)
+
+        def take(row):
+            if store.add(row):
+                bar.update(1)
+                if on_result is not None:
+                    on_result(row)
+
+        try:
+            if todo:
+                where.run(todo, take)
+        finally:
+            bar.close()
+            store.flush()
+        seconds = time.perf_counter() - started
+        workers_used = where.workers
     finally:
-        bar.close()
-        store.flush()
-    seconds = time.perf_counter() - started
+        where.close()
     store.finish()
     counts: dict[str, int] = {}
     for row in store.rows.values():
         counts[row["status"]] = counts.get(row["status"], 0) + 1
     return Report(Path(out), counts, len(todo), skipped, seconds, workers_used,
                   {i: r["status"] for i, r in store.rows.items()})
+
+
+class _Here:
+    """Serially in this process: the same Runner checks every sample and then runs them."""
+
+    workers = 1
+
+    def __init__(self, target: Target, samples: Samples, plan: Plan):
+        self.target, self.samples, self.plan = target, samples, plan
+        self._runner = None
+
+    def runner(self) -> Runner:
+        if self._runner is None:
+            self._runner = Runner(self.target, self.samples.columns)
+        return self._runner
+
+    def refusals(self, rows: list[int]) -> list:
+        runner = self.runner()
+        return [runner.check(self.samples.values[i].tolist()) for i in rows]
+
+    def run(self, todo: list[int], take):
+        runner = self.runner()
+        for i in todo:
+            take(runner.run(i, self.samples.values[i].tolist(), self.plan))
+
+    def close(self):
+        if self._runner is not None:
+            self._runner.close()
 
 
 def _progress(total: int, enabled: bool):
@@ -326,80 +374,142 @@ def _chunks(todo: list[int], n_workers: int, size: int | None) -> list[list[int]
     return out
 
 
-def _run_distributed(target, samples, plan, todo, take, workers, scheduler, client, chunk_size) -> int:
-    from distributed import Client, KilledWorker, LocalCluster, as_completed
+# dask settings for the LocalCluster a sweep starts: on a 2-core machine the workers' own
+# event loops (the statistical profiler every 10 ms, the loop-health tick every 20 ms, the
+# system and memory monitors) and the scheduler's took about 90 ms of CPU per second idle,
+# 4.5 % of the cores the runs share; with these, about 13 ms.
+LEAN_LOCAL_CLUSTER = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
 
-    cluster = None
-    own_client = client is None
-    if client is None:
-        if scheduler:
-            client = Client(scheduler)
-            client.upload_file(_package_zip())
-        else:
-            import logging
 
-            cluster = LocalCluster(
-                n_workers=workers or os.cpu_count() or 1,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                silence_logs=logging.ERROR,
-            )
-            client = Client(cluster)
-    try:
-        name = f"fmu-sweep-{target.digest}-{os.getpid()}-{time.time_ns()}"
-        client.register_plugin(SweepPlugin(name, target, samples.columns, plan), name=name)
-        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
-        chunks = {}
+def local_cluster(n_workers: int | None = None):
+    """The LocalCluster a sweep starts when given no scheduler: one single-threaded worker
+    process per core (or ``n_workers``), no dashboard, the lean settings above."""
+    import logging
 
-        def submit(chunk, tag):
-            key = f"{name}-{tag}-{chunk[0]}-{len(chunk)}"
-            future = client.submit(
-                run_chunk, name, [(i, samples.values[i].tolist()) for i in chunk], key=key, pure=False
-            )
-            chunks[future.key] = chunk
+    import dask
+    from distributed import LocalCluster
+
+    with dask.config.set(LEAN_LOCAL_CLUSTER):
+        return LocalCluster(
+            n_workers=n_workers or os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+
+
+class _Cluster:
+    """On dask: started on first use (a LocalCluster, the scheduler given, or the client
+    given); the checks, then the runs, each as tasks of a few samples."""
+
+    def __init__(self, target, samples, plan, workers, scheduler, client, chunk_size):
+        self.target, self.samples, self.plan = target, samples, plan
+        self.n_workers, self.scheduler, self.chunk_size = workers, scheduler, chunk_size
+        self.client, self.own_client, self.cluster = client, client is None, None
+        self.name = None
+        self.workers = 1
+
+    def _start(self):
+        if self.name is not None:
+            return
+        from distributed import Client
+
+        if self.client is None:
+            if self.scheduler:
+                self.client = Client(self.scheduler)
+                self.client.upload_file(_package_zip())
+            else:
+                self.cluster = local_cluster(self.n_workers)
+                self.client = Client(self.cluster)
+        name = f"fmu-sweep-{self.target.digest}-{os.getpid()}-{time.time_ns()}"
+        self.client.register_plugin(SweepPlugin(name, self.target, self.samples.columns, self.plan), name=name)
+        self.name = name
+        self.workers = max(1, len(self.client.scheduler_info().get("workers", {})))
+
+    def refusals(self, rows: list[int]) -> list:
+        """Every check on the workers, in about two tasks per worker (a check is an
+        initialization, well under a millisecond: more tasks would cost the client more
+        than they balance); all come back before anything runs."""
+        from distributed import KilledWorker
+
+        self._start()
+        size = min(500, math.ceil(len(rows) / (2 * self.workers)))
+        found = {}
+        for chunk, result in self._results(check_chunk, _chunks(rows, self.workers, size), "check"):
+            if isinstance(result, KilledWorker):
+                # A sample that kills its worker on its own when initialized: not a refusal
+                # (the FMU said nothing); its run is recorded as crashed.
+                result = [None] * len(chunk)
+            elif isinstance(result, BaseException):
+                raise result
+            found.update(zip(chunk, result))
+        return [found[i] for i in rows]
+
+    def run(self, todo: list[int], take):
+        from distributed import KilledWorker
+
+        self._start()
+        for chunk, result in self._results(run_chunk, _chunks(todo, self.workers, self.chunk_size), "chunk"):
+            if isinstance(result, KilledWorker):
+                take(_crashed_row(chunk[0], result))
+            elif isinstance(result, BaseException):
+                for i in chunk:
+                    take(_exception_row(i, result))
+            else:
+                for row in result:
+                    take(row)
+
+    def _results(self, task, chunks: list[list[int]], tag: str):
+        """(chunk, what ``task`` returned or the exception it raised) for every chunk, as
+        they finish. The samples of a chunk whose workers kept dying (dask's KilledWorker)
+        are tried again at the end, one at a time with nothing else in flight, so that only
+        a sample that kills its worker on its own gives KilledWorker (a sample that was only
+        queued beside the one that crashed gives its result like any other)."""
+        from distributed import KilledWorker, as_completed
+
+        keys = {}
+
+        def submit(chunk, kind):
+            key = f"{self.name}-{kind}-{chunk[0]}-{len(chunk)}"
+            numbers = np.array(chunk, dtype=np.int64)
+            future = self.client.submit(task, self.name, numbers, self.samples.values[numbers], key=key, pure=False)
+            keys[future.key] = chunk
             return future
 
-        suspects: list[int] = []
-
-        def collect(future):
-            chunk = chunks.pop(future.key)
+        def outcome(future):
+            chunk = keys.pop(future.key)
             try:
-                rows = future.result()
-            except KilledWorker:
-                suspects.extend(chunk)
-                return
-            except Exception as error:  # noqa: BLE001 - recorded per sample, the sweep goes on
-                for i in chunk:
-                    take(_exception_row(i, error))
-                return
+                return chunk, pickle.loads(future.result())
+            except Exception as error:  # noqa: BLE001 - given to the caller, per chunk
+                return chunk, error
             finally:
                 future.release()
-            for row in rows:
-                take(row)
 
-        for future in as_completed([submit(chunk, "chunk") for chunk in _chunks(todo, n_workers, chunk_size)]):
-            collect(future)
-        # The samples of tasks whose workers kept dying, each alone on the cluster: a sample
-        # that was only queued beside the one that crashed runs now like any other.
+        suspects: list[int] = []
+        for future in as_completed([submit(chunk, tag) for chunk in chunks]):
+            chunk, result = outcome(future)
+            if isinstance(result, KilledWorker):
+                suspects.extend(chunk)
+            else:
+                yield chunk, result
         for i in sorted(suspects):
-            future = submit([i], "alone")
-            try:
-                future.result()
-            except KilledWorker as error:
-                chunks.pop(future.key)
-                take(_crashed_row(i, error))
-                continue
-            except Exception:  # noqa: BLE001 - collect records it
-                pass
-            collect(future)
+            yield outcome(submit([i], f"{tag}-alone"))
+
+    def close(self):
         try:
-            client.unregister_worker_plugin(name)
-        except Exception:  # noqa: BLE001 - workers that left already dropped it
-            pass
-        return n_workers
-    finally:
-        if own_client:
-            client.close()
-        if cluster is not None:
-            cluster.close()
+            if self.name is not None:
+                try:
+                    self.client.unregister_worker_plugin(self.name)
+                except Exception:  # noqa: BLE001 - workers that left already dropped it
+                    pass
+        finally:
+            if self.own_client and self.client is not None:
+                self.client.close()
+            if self.cluster is not None:
+                self.cluster.close()

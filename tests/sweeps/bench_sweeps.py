@@ -28,6 +28,7 @@ import pyarrow.parquet as pq
 
 import fmu_sweep
 from fmu_sweep import Plan, parse_metric, run_sweep
+from fmu_sweep.sweep import local_cluster
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "support"))
@@ -51,7 +52,7 @@ def cases():
 
 
 def main() -> None:
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     lines = []
     say = lines.append  # every line goes to stdout and, with --update-readme, to the README
@@ -59,8 +60,8 @@ def main() -> None:
           "one run [ms] | in fmi2DoStep [ms] | host side [ms] | distribution per run [ms] |")
     say("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     notes = []  # CPU time, which the load moves less than wall time
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=50) as cluster, Client(cluster) as client, tempfile.TemporaryDirectory() as tmp:
+    # the LocalCluster `--workers 2` starts
+    with local_cluster(2) as cluster, Client(cluster) as client, tempfile.TemporaryDirectory() as tmp:
         for name, target, samples, plan in cases():
             serial_out, dask_out = Path(tmp) / "serial.parquet", Path(tmp) / "dask.parquet"
             serial, distributed, extra, cpu = [], [], [], []

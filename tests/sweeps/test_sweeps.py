@@ -23,7 +23,7 @@ import pytest
 
 import fmu_sweep
 from fmu_sweep import Plan, SampleError, Samples, parse_metric, run_sweep
-from fmu_sweep.sweep import TIMING_COLUMNS, _chunks
+from fmu_sweep.sweep import TIMING_COLUMNS, _chunks, local_cluster
 
 import system_hosts
 from conftest import REPO_ROOT, locate_fmu
@@ -61,11 +61,9 @@ def cluster():
     """Two worker processes. A task is given up (KilledWorker) after its second dead worker,
     so that the crash test does not wait for dask's default of four."""
     import dask
-    from distributed import LocalCluster
 
     with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
-        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=50)
+        cluster = local_cluster(2)  # the LocalCluster a sweep starts by itself
         yield cluster
         cluster.close()
 
