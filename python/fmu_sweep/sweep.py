@@ -360,12 +360,13 @@ def _progress(total: int, enabled: bool):
 def _chunks(todo: list[int], n_workers: int, size: int | None) -> list[list[int]]:
     """The samples in tasks: ``size`` each if given, else in shrinking chunks (guided
     self-scheduling): each takes half a worker's share of what is left, at most 200 samples
-    and at least 1/16 of a worker's share of all, so a sweep is about a dozen tasks per
-    worker pair (dask costs the client a few ms of CPU per task, which the workers' cores
-    share) while the last tasks are short enough for the workers to finish together."""
+    and at least 1/64 of a worker's share of all, so a sweep is about 16 tasks per worker
+    pair (dask costs the client some CPU per task, which the workers' cores share) while
+    the last tasks are short enough for the workers to finish together (800 runs of 4 ms:
+    the last tasks are 7 runs, 30 ms)."""
     if size:
         return [todo[k : k + size] for k in range(0, len(todo), size)]
-    least = max(1, math.ceil(len(todo) / (16 * n_workers)))
+    least = max(1, math.ceil(len(todo) / (64 * n_workers)))
     out, k = [], 0
     while k < len(todo):
         take = min(200, max(least, math.ceil((len(todo) - k) / (2 * n_workers))))
@@ -475,12 +476,15 @@ class _Cluster:
 
         keys = {}
 
-        def submit(chunk, kind):
-            key = f"{self.name}-{kind}-{chunk[0]}-{len(chunk)}"
-            numbers = np.array(chunk, dtype=np.int64)
-            future = self.client.submit(task, self.name, numbers, self.samples.values[numbers], key=key, pure=False)
-            keys[future.key] = chunk
-            return future
+        def submit(chunks, kind):
+            """All chunks in one message to the scheduler."""
+            numbers = [np.array(chunk, dtype=np.int64) for chunk in chunks]
+            futures = self.client.map(
+                task, [self.name] * len(chunks), numbers, [self.samples.values[n] for n in numbers],
+                key=[f"{self.name}-{kind}-{chunk[0]}-{len(chunk)}" for chunk in chunks], pure=False,
+            )
+            keys.update((future.key, chunk) for future, chunk in zip(futures, chunks))
+            return futures
 
         def outcome(future):
             chunk = keys.pop(future.key)
@@ -492,14 +496,14 @@ class _Cluster:
                 future.release()
 
         suspects: list[int] = []
-        for future in as_completed([submit(chunk, tag) for chunk in chunks]):
+        for future in as_completed(submit(chunks, tag)):
             chunk, result = outcome(future)
             if isinstance(result, KilledWorker):
                 suspects.extend(chunk)
             else:
                 yield chunk, result
         for i in sorted(suspects):
-            yield outcome(submit([i], f"{tag}-alone"))
+            yield outcome(submit([[i]], f"{tag}-alone")[0])
 
     def close(self):
         try:

@@ -70,13 +70,16 @@ def main() -> None:
                 run_sweep(target, samples, plan, serial_out, serial=True, progress=False)
                 serial.append(time.perf_counter() - begin)
                 serial_cpu = time.process_time() - begin_cpu
-                workers_before = sum(client.run(time.process_time).values())
+                # client.run calls a function in the worker's event loop thread: thread_time
+                # there is the CPU of dask's own work in the worker (messages, heartbeats)
+                workers_before, loops_before = (sum(client.run(f).values()) for f in (time.process_time, time.thread_time))
                 begin, begin_cpu = time.perf_counter(), time.process_time()
                 run_sweep(target, samples, plan, dask_out, client=client, progress=False)
                 distributed.append(time.perf_counter() - begin)
                 here_cpu = time.process_time() - begin_cpu
                 workers_cpu = sum(client.run(time.process_time).values()) - workers_before
-                cpu.append((serial_cpu, workers_cpu, here_cpu))
+                loops_cpu = sum(client.run(time.thread_time).values()) - loops_before
+                cpu.append((serial_cpu, workers_cpu, here_cpu, loops_cpu))
                 spread = pq.read_table(dask_out).to_pydict()
                 extra.append((2 * distributed[-1] - np.sum(spread["wall_time_s"])) / len(samples))
             runs = pq.read_table(serial_out).to_pydict()
@@ -86,9 +89,10 @@ def main() -> None:
             say(f"| {name} | {n} | {plan.steps} | {n / np.median(serial):.1f} | {n / np.median(distributed):.1f} | "
                   f"{ratio:.2f} | {1e3 * wall:.2f} | {1e3 * do_step:.2f} | {1e3 * (wall - do_step):.2f} | "
                   f"{1e3 * np.median(extra):.2f} |")
-            serial_cpu, workers_cpu, here_cpu = (1e3 * np.median(column) / n for column in zip(*cpu))
+            serial_cpu, workers_cpu, here_cpu, loops_cpu = (1e3 * np.median(column) / n for column in zip(*cpu))
             notes.append(f"{name}: CPU time per run {serial_cpu:.2f} ms serially; on the cluster {workers_cpu:.2f} ms "
-                         f"in the workers and {here_cpu:.2f} ms in this process (client and scheduler), so two "
+                         f"in the workers (of which {loops_cpu:.2f} ms in their dask event loops) and {here_cpu:.2f} ms "
+                         f"in this process (client and scheduler), so two "
                          f"otherwise idle cores allow a ratio of about "
                          f"{2 * serial_cpu / (workers_cpu + here_cpu):.2f}.")
         fixed = {}

@@ -108,9 +108,9 @@ def test_default_chunks_take_every_sample_once_in_few_tasks_that_shrink(samples)
     assert [i for chunk in chunks for i in chunk] == list(range(samples))
     sizes = [len(chunk) for chunk in chunks]
     assert sizes == sorted(sizes, reverse=True) and max(sizes) <= 200
-    # about a dozen tasks for two workers until the 200-sample cap; the last ones are short
+    # about 16 tasks for two workers until the 200-sample cap; the last ones are short
     assert len(chunks) <= max(16, math.ceil(samples / 200) + 16)
-    assert sizes[-1] <= max(1, math.ceil(samples / 32))
+    assert sizes[-1] <= max(1, math.ceil(samples / 128))
     assert _chunks(list(range(samples)), 2, 7) == [list(range(k, min(k + 7, samples))) for k in range(0, samples, 7)]
 
 
