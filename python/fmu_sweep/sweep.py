@@ -3,7 +3,10 @@
 - Distribution: the target (the FMU bytes, the system's start values) and the plan travel
   once to every worker inside a ``WorkerPlugin``, which dask also gives to workers that join
   or are restarted later; each worker process builds one ``Runner`` from it on first use and
-  reuses its instances through ``fmi2Reset``. Samples go out in chunks (one task each).
+  reuses its instances through ``fmi2Reset``. Samples go out in chunks (one task each, two
+  numpy arrays in and one pickled bytes object out), in two phases: the checks before any
+  run (each sample through the FMUs' initialization), then, once every check is back and
+  nothing was refused, the runs. ``local_cluster`` is the LocalCluster a sweep starts.
 - Nothing lost: a run that fails is a row with its status and the FMU's log lines. A worker
   that dies loses its tasks to the scheduler, which runs them again elsewhere. The samples
   of a task whose workers keep dying (dask's ``KilledWorker``) run again at the end, one at a
