@@ -510,7 +510,8 @@ class _Cluster:
 
     def close(self):
         try:
-            if self.name is not None:
+            # A cluster of our own removes its plugins as its workers close.
+            if self.name is not None and self.cluster is None:
                 try:
                     self.client.unregister_worker_plugin(self.name)
                 except Exception:  # noqa: BLE001 - workers that left already dropped it

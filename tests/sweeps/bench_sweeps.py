@@ -10,7 +10,8 @@ the run (reset, set-up, the master's exchange and recording, in Python over ctyp
 what the distribution adds per run (scheduling, transfer, idle workers: two workers' wall
 time less the runs' own time, per run). CPU time per run, serially and in the workers and
 this process (client and scheduler) on the cluster, gives the ratio two otherwise idle
-cores allow, a figure the load moves less than wall time. A last line gives the fixed cost of a sweep, measured
+cores allow, a figure the load moves less than wall time; the workers' part in dask's own
+event loops (messages, heartbeats) is printed apart. A last line gives the fixed cost of a sweep, measured
 as one of 2 samples: the checks before any run, extracting and instantiating the FMUs, the
 worker plugin, Parquet.
 """
