@@ -19,6 +19,7 @@
 use num_dual::{Dual2_64, Dual64};
 
 use crate::declaration::{ModelDeclaration, Slot};
+use crate::fmu_state::Fields;
 use crate::model::{Model, Slices};
 use crate::variables::{is_known, Phase};
 
@@ -270,6 +271,9 @@ pub struct InputPolynomials {
     /// array), and the values and first derivatives at the start of the current step, to
     /// return to.
     arrays: Vec<f64>,
+    /// Whether every derivative is zero (the inputs are constant over a step), kept by every
+    /// function that writes them, so that a step asks without a scan.
+    constant: bool,
 }
 
 /// The arrays of [`InputPolynomials`].
@@ -279,6 +283,7 @@ impl InputPolynomials {
     pub fn new(inputs: usize) -> InputPolynomials {
         InputPolynomials {
             arrays: vec![0.0; ARRAYS * inputs],
+            constant: true,
         }
     }
 
@@ -293,18 +298,32 @@ impl InputPolynomials {
         [&self.arrays[..n], &self.arrays[n..2 * n]]
     }
 
-    /// Every input's first time derivative, then every input's second: what
-    /// `fmi2SetRealInputDerivatives` sets.
-    pub fn derivatives_mut(&mut self) -> &mut [f64] {
+    /// Every input's first time derivative, then every input's second.
+    fn derivatives_mut(&mut self) -> &mut [f64] {
         let n = self.inputs();
         &mut self.arrays[..MAX_DERIVATIVE_ORDER * n]
     }
 
-    /// The `order`-th time derivative (1 or 2) of input `i`.
-    pub fn derivative_mut(&mut self, order: usize, i: usize) -> Option<&mut f64> {
+    /// Every input's first time derivative, then every input's second, as the field of an
+    /// FMU state (read or restored).
+    pub fn fields(&mut self, f: &mut impl Fields) {
+        f.reals("input derivatives", self.derivatives_mut());
+        self.constant = self.derivatives_mut().iter().all(|d| *d == 0.0);
+    }
+
+    /// Sets the `order`-th time derivative (1 or 2) of input `i` (what
+    /// `fmi2SetRealInputDerivatives` sets); whether that changed it (bitwise), `None` for
+    /// no such derivative.
+    pub fn set_derivative(&mut self, order: usize, i: usize, value: f64) -> Option<bool> {
         let n = self.inputs();
-        (i < n && (1..=MAX_DERIVATIVE_ORDER).contains(&order))
-            .then(|| &mut self.arrays[(order - 1) * n + i])
+        if !(i < n && (1..=MAX_DERIVATIVE_ORDER).contains(&order)) {
+            return None;
+        }
+        let known = &mut self.arrays[(order - 1) * n + i];
+        let changed = known.to_bits() != value.to_bits();
+        *known = value;
+        self.constant = self.derivatives_mut().iter().all(|d| *d == 0.0);
+        Some(changed)
     }
 
     /// The five arrays, in the order of the field's description.
@@ -320,14 +339,13 @@ impl InputPolynomials {
     /// Back to constant inputs.
     pub fn clear(&mut self) {
         self.derivatives_mut().fill(0.0);
+        self.constant = true;
     }
 
     /// Whether no input derivative is set: the inputs are constant over a step.
+    #[inline]
     pub fn is_constant(&self) -> bool {
-        let n = self.inputs();
-        self.arrays[..MAX_DERIVATIVE_ORDER * n]
-            .iter()
-            .all(|d| *d == 0.0)
+        self.constant
     }
 
     /// The inputs `s` seconds after the expansion point, where they are `values`.
@@ -342,8 +360,13 @@ impl InputPolynomials {
         at
     }
 
-    /// Remembers the inputs at the start of a step, for [`InputPolynomials::undo_step`].
+    /// Remembers the inputs at the start of a step, for [`InputPolynomials::undo_step`]
+    /// (nothing to remember while they are constant: no step moves them).
+    #[inline]
     pub fn begin_step(&mut self, values: &[f64]) {
+        if self.constant {
+            return;
+        }
         let [first, _, _, start_values, start_first] = self.all_mut();
         start_values.copy_from_slice(values);
         start_first.copy_from_slice(first);
@@ -351,6 +374,9 @@ impl InputPolynomials {
 
     /// Back to the inputs at the start of the step (a step that is not kept).
     pub fn undo_step(&mut self, values: &mut [f64]) {
+        if self.constant {
+            return;
+        }
         let [first, _, _, start_values, start_first] = self.all_mut();
         values.copy_from_slice(start_values);
         first.copy_from_slice(start_first);
@@ -441,20 +467,29 @@ mod tests {
     fn input_polynomials_extrapolate_and_move_their_expansion_point_along() {
         let mut polynomials = InputPolynomials::new(2);
         let mut values = [1.0, -2.0];
+        assert!(polynomials.is_constant());
         assert_eq!(polynomials.evaluate(&values, 0.5), [1.0, -2.0]);
-        polynomials
-            .derivatives_mut()
-            .copy_from_slice(&[2.0, 0.0, 0.0, 4.0]);
+        assert_eq!(polynomials.set_derivative(1, 0, 2.0), Some(true));
+        assert!(!polynomials.is_constant());
+        assert_eq!(polynomials.set_derivative(2, 1, 4.0), Some(true));
+        assert_eq!(polynomials.set_derivative(2, 1, 4.0), Some(false));
         assert_eq!(polynomials.evaluate(&values, 0.5), [2.0, -1.5]);
         polynomials.advance(&mut values, 0.5);
         assert_eq!(values, [2.0, -1.5]);
-        assert_eq!(polynomials.derivatives()[0], [2.0, 2.0]);
-        assert_eq!(polynomials.derivative_mut(2, 1).copied(), Some(4.0));
-        assert_eq!(polynomials.derivative_mut(3, 1), None);
-        assert_eq!(polynomials.derivative_mut(1, 2), None);
+        assert_eq!(polynomials.derivatives(), [[2.0, 2.0], [0.0, 4.0]]);
+        assert_eq!(polynomials.set_derivative(3, 1, 1.0), None);
+        assert_eq!(polynomials.set_derivative(1, 2, 1.0), None);
         // The same parabola about the new point: u(1) = -2 + 2 * 1^2 = 0.
         assert_eq!(polynomials.evaluate(&values, 0.5)[1], 0.0);
+        // Back to zero one by one: constant again.
+        for (order, i) in [(1, 0), (1, 1), (2, 1)] {
+            assert!(!polynomials.is_constant());
+            polynomials.set_derivative(order, i, 0.0);
+        }
+        assert!(polynomials.is_constant());
+        polynomials.set_derivative(1, 0, 1.0);
         polynomials.clear();
+        assert!(polynomials.is_constant());
         assert_eq!(polynomials.evaluate(&values, 3.0), values);
     }
 

@@ -22,7 +22,9 @@ use crate::logging::{Category, Logger};
 use crate::marking::HandedOut;
 use crate::model::{Model, Slices};
 use crate::solver::settings::RUNTIME_REALS;
-use crate::solver::{all_finite, BeforeStep, Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
+use crate::solver::{
+    all_finite, BeforeStep, Integrator, SolverSettings, StateCount, MIN_RELATIVE_TOLERANCE,
+};
 use crate::variables::{
     places, runtime_enumeration, runtime_real, setter_rule, Lookup, Phase, Place, Variable,
 };
@@ -35,6 +37,14 @@ struct Compiled<M>(PhantomData<M>);
 
 impl<M: Model> Compiled<M> {
     const LOOKUP: &'static Lookup = &Lookup::of(&M::DECLARATION);
+}
+
+/// The state count of model `M`, a constant of its declaration (the integrator's kernels
+/// are loops of that length).
+struct StatesOf<M>(PhantomData<M>);
+
+impl<M: Model> StateCount for StatesOf<M> {
+    const FIXED: Option<usize> = Some(M::DECLARATION.states.len());
 }
 
 /// Where the variable `vr` of model `M` lives (a constant table: [`Lookup`]).
@@ -767,7 +777,8 @@ impl<M: Model> Instance<M> {
             states,
             ..
         } = &mut self.values;
-        self.step_start.copy_from_slice(states);
+        let n = StatesOf::<M>::of(states.len());
+        self.step_start[..n].copy_from_slice(&states[..n]);
         let polynomials = &mut self.input_polynomials;
         polynomials.begin_step(inputs);
         // The inputs follow the polynomials of fmi2SetRealInputDerivatives (constant without).
@@ -779,9 +790,14 @@ impl<M: Model> Instance<M> {
             };
             M::slice_derivatives(parameters, u, x, dx)
         };
-        let result =
-            self.integrator
-                .advance(settings, rtol, &mut rhs, states, now, (target, limit));
+        let result = self.integrator.advance::<StatesOf<M>>(
+            settings,
+            rtol,
+            &mut rhs,
+            states,
+            now,
+            (target, limit),
+        );
         // The inputs' polynomials move on to the point reached (the same `s - now` as the
         // right-hand side saw there, so the derivative the integrator holds stays valid).
         let reached = result.map_or_else(|failure| failure.time(), |()| target);
@@ -810,7 +826,8 @@ impl<M: Model> Instance<M> {
         } else {
             point
         };
-        if !(all_finite(&v.states) && all_finite(&v.outputs)) {
+        let outputs = M::DECLARATION.outputs.len();
+        if !(all_finite(&v.states[..n]) && all_finite(&v.outputs[..outputs])) {
             let bad = self.first_non_finite().unwrap_or_default();
             self.back_to_step_start(back_to, before, discarded.state);
             let reached = start_time + reached;

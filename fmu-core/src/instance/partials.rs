@@ -108,12 +108,8 @@ impl<M: Model> Instance<M> {
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
             if let (Slot::Input(i), Ok(order)) = (self.slot(F, vr)?, derivative_order(F, order, vr))
             {
-                let Some(known) = self.input_polynomials.derivative_mut(order, i) else {
-                    continue;
-                };
-                if known.to_bits() != value.to_bits() {
+                if self.input_polynomials.set_derivative(order, i, value) == Some(true) {
                     // The right-hand side ahead changes: the integration starts afresh here.
-                    *known = value;
                     self.integrator.restart();
                 }
             }

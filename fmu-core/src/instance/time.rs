@@ -28,6 +28,7 @@ pub fn rounding(scale: f64) -> f64 {
 
 /// Checks a step request of `fmi2DoStep` from `point` by `h` against the instance's `time`,
 /// its experiment's start and optional stop time. Returns the end of the step, `point + h`.
+#[inline]
 pub fn check_step(time: f64, start: f64, stop: Option<f64>, point: f64, h: f64) -> FmiResult<f64> {
     // The usual request, which every check of `check_step_fully` accepts: from the FMU's
     // time (within less rounding than they allow), by a positive step that advances time
@@ -41,6 +42,8 @@ pub fn check_step(time: f64, start: f64, stop: Option<f64>, point: f64, h: f64) 
 }
 
 /// [`check_step`] without its fast path: every rule, with the message of the first broken.
+#[cold]
+#[inline(never)]
 fn check_step_fully(
     time: f64,
     start: f64,

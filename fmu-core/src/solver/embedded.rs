@@ -22,7 +22,7 @@
 //!   error (a non-finite stage spreads into them); the error norm divides once per state.
 
 use super::dense::{Form, Held};
-use super::{all_finite, bs3, dop853, dopri5, PAIR_COUNT};
+use super::{all_finite, bs3, dop853, dopri5, StateCount, PAIR_COUNT};
 use super::{Carried, Point, Rhs, SolverFailure, Statistics, MAX_INTERNAL_STEPS};
 
 /// The embedded pairs, cheapest step first: Ralston 3(2), Bogacki–Shampine 3(2),
@@ -179,9 +179,10 @@ impl EmbeddedRk {
     /// `pairs` (indices of [`PAIRS`]) that reaches the target (when landing) or covers time
     /// (else) with the fewest evaluations at the step sizes the pairs propose.
     /// `point.derivative` is known on entry and is the derivative at the point reached on
-    /// return; on failure that point is the last accepted one.
+    /// return; on failure that point is the last accepted one. `S` counts the states.
     #[allow(clippy::too_many_arguments)]
-    pub fn advance(
+    #[inline(always)]
+    pub fn advance<S: StateCount>(
         &mut self,
         pairs: &[usize],
         rtol: f64,
@@ -192,9 +193,9 @@ impl EmbeddedRk {
         statistics: &mut Statistics,
         held: &mut Held,
     ) -> Result<(), SolverFailure> {
-        let n = point.x.len();
+        let n = S::of(point.x.len());
         if pairs.iter().any(|&m| carried.next_step[m] <= 0.0) {
-            self.initial_step(
+            self.initial_step::<S>(
                 pairs,
                 rtol,
                 f,
@@ -248,14 +249,26 @@ impl EmbeddedRk {
             // inputs there makes it useless), and the next step evaluates it at its start.
             let end_derivative = tableau.fsal() || s_next != target;
             let span = (at, s_next);
-            match self.trial(tableau, rtol, f, span, end_derivative, point, statistics) {
+            // Each pair's step with its coefficients as constants (the loops over its
+            // stages unrolled, its zero weights gone).
+            macro_rules! trial_of {
+                ($tableau:expr) => {
+                    self.trial::<S>($tableau, rtol, f, span, end_derivative, point, statistics)
+                };
+            }
+            let trial = match pair {
+                0 => trial_of!(PAIRS[0]),
+                1 => trial_of!(PAIRS[1]),
+                2 => trial_of!(PAIRS[2]),
+                _ => trial_of!(PAIRS[3]),
+            };
+            match trial {
                 Some(error) if error <= 1.0 => {
                     // The new state in, the old one to `next` (no copies).
                     std::mem::swap(&mut point.x, &mut self.next);
                     // First same as last: the end derivative starts the next step.
                     if end_derivative {
-                        point
-                            .derivative
+                        point.derivative[..n]
                             .copy_from_slice(&self.k[stages * n..(stages + 1) * n]);
                     } else {
                         point.derivative_known = false;
@@ -285,7 +298,7 @@ impl EmbeddedRk {
                         held.clear();
                         if s_next > target {
                             std::mem::swap(&mut self.old, &mut self.next);
-                            self.dense(tableau, f, (at, s_next), point, statistics, held);
+                            self.dense::<S>(tableau, f, (at, s_next), point, statistics, held);
                         }
                         return Ok(());
                     }
@@ -310,7 +323,9 @@ impl EmbeddedRk {
     /// `self.k` (the derivative at the end too when `end_derivative`). Returns the error
     /// norm, or `None` when the new state, its derivative or the error is not finite
     /// (checked once: a non-finite stage spreads into them).
-    fn trial(
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
+    #[inline(always)]
+    fn trial<S: StateCount>(
         &mut self,
         tableau: &Tableau,
         rtol: f64,
@@ -320,8 +335,8 @@ impl EmbeddedRk {
         point: &Point,
         statistics: &mut Statistics,
     ) -> Option<f64> {
-        let x = &point.x[..];
-        let n = x.len();
+        let n = S::of(point.x.len());
+        let x = &point.x[..n];
         let dt = s_next - at;
         let stages = tableau.b.len();
         let EmbeddedRk {
@@ -332,7 +347,14 @@ impl EmbeddedRk {
             error3,
             ..
         } = self;
-        k[..n].copy_from_slice(&point.derivative);
+        let (nominals, stage, next, error3) = (
+            &nominals[..n],
+            &mut stage[..n],
+            &mut next[..n],
+            &mut error3[..n],
+        );
+        let k = &mut k[..MAX_ROWS * n];
+        k[..n].copy_from_slice(&point.derivative[..n]);
         for i in 1..stages {
             let (done, rest) = k.split_at_mut(i * n);
             combine(stage, x, dt, tableau.a[i], done);
@@ -362,7 +384,10 @@ impl EmbeddedRk {
         let error = match tableau.error {
             ErrorEstimate::Embedded(e) => {
                 weighted(stage, e, k);
-                let sum: f64 = (0..n).map(|i| (stage[i] / scale(i)).powi(2)).sum();
+                let mut sum = 0.0;
+                for i in 0..n {
+                    sum += (stage[i] / scale(i)).powi(2);
+                }
                 dt.abs() * mean(sum).sqrt()
             }
             ErrorEstimate::Dop853 { e5, e3 } => {
@@ -390,7 +415,8 @@ impl EmbeddedRk {
     /// The polynomial of the step just accepted from `from` to `to` (the state at its start
     /// in `self.old`, its stage derivatives in `self.k`) into `held`. DOP853's takes three
     /// more evaluations; a polynomial that is not finite gives way to the cubic Hermite one.
-    fn dense(
+    #[inline(always)]
+    fn dense<S: StateCount>(
         &mut self,
         tableau: &Tableau,
         f: &mut impl Rhs,
@@ -399,7 +425,7 @@ impl EmbeddedRk {
         statistics: &mut Statistics,
         held: &mut Held,
     ) {
-        let n = point.x.len();
+        let n = S::of(point.x.len());
         let dt = to - from;
         let stages = tableau.b.len();
         held.from = from;
@@ -451,7 +477,7 @@ impl EmbeddedRk {
     /// Wanner, §II.4, "Starting step size"; SciPy's `select_initial_step`): one extra
     /// evaluation for all of them.
     #[allow(clippy::too_many_arguments)]
-    fn initial_step(
+    fn initial_step<S: StateCount>(
         &mut self,
         pairs: &[usize],
         rtol: f64,
@@ -461,8 +487,8 @@ impl EmbeddedRk {
         carried: &mut Carried,
         statistics: &mut Statistics,
     ) {
-        let (x, f0) = (&point.x[..], &point.derivative[..]);
-        let n = x.len();
+        let n = S::of(point.x.len());
+        let (x, f0) = (&point.x[..n], &point.derivative[..n]);
         let EmbeddedRk {
             nominals,
             k,

@@ -128,6 +128,30 @@ pub struct BeforeStep {
     restarted: bool,
 }
 
+/// How many states the integrator works on: fixed when the library is compiled (a model's
+/// declaration), so that its kernels are loops of a known length which the compiler unrolls
+/// and keeps in registers, or the length of the arrays it is given ([`AnyCount`]).
+pub trait StateCount {
+    /// The count, when it is fixed.
+    const FIXED: Option<usize>;
+
+    /// The count for arrays of length `len` (the fixed one, a constant, when there is one).
+    #[inline(always)]
+    fn of(len: usize) -> usize {
+        match Self::FIXED {
+            Some(n) => n,
+            None => len,
+        }
+    }
+}
+
+/// States counted at run time: the arrays' length.
+pub struct AnyCount;
+
+impl StateCount for AnyCount {
+    const FIXED: Option<usize> = None;
+}
+
 /// The right-hand side `dx/dt = f(s, x)`, written into its last argument; `s` is the time as
 /// an offset from the origin the caller chose.
 pub trait Rhs: FnMut(f64, &[f64], &mut [f64]) {}
@@ -193,9 +217,10 @@ impl Integrator {
     /// every step on the target). The first step continues the integrator's point and held
     /// step when they are the caller's; otherwise, or after [`Integrator::restart`], it starts
     /// from `(now, x)`. On failure `x` holds the last accepted point, where the failure's time
-    /// is.
+    /// is. `S` counts the states.
     #[allow(clippy::too_many_arguments)]
-    pub fn advance(
+    #[inline(always)]
+    pub fn advance<S: StateCount>(
         &mut self,
         settings: SolverSettings,
         rtol: f64,
@@ -204,29 +229,31 @@ impl Integrator {
         now: f64,
         (target, limit): (f64, f64),
     ) -> Result<(), SolverFailure> {
-        if x.is_empty() {
+        let n = S::of(x.len());
+        if n == 0 {
             // Without states there is nothing to integrate.
             return Ok(());
         }
+        let x = &mut x[..n];
         let Integrator {
             point, held, live, ..
         } = self;
         let answered = |s: f64| s == point.at || held.covers(s);
         if !(*live && answered(now) && (target >= point.at || held.covers(target))) {
             point.at = now;
-            point.x.copy_from_slice(x);
+            point.x[..n].copy_from_slice(x);
             point.derivative_known = false;
             held.clear();
             *live = true;
         }
         if target > point.at {
-            if let Err(failure) = self.step_to(settings, rtol, f, (target, limit)) {
-                x.copy_from_slice(&self.point.x);
+            if let Err(failure) = self.step_to::<S>(settings, rtol, f, (target, limit)) {
+                x.copy_from_slice(&self.point.x[..n]);
                 return Err(failure);
             }
         }
         if target == self.point.at {
-            x.copy_from_slice(&self.point.x);
+            x.copy_from_slice(&self.point.x[..n]);
         } else {
             self.held.evaluate(target, x);
         }
@@ -234,7 +261,8 @@ impl Integrator {
     }
 
     /// Steps the point on to `target` or past it, never past `limit`.
-    fn step_to(
+    #[inline(always)]
+    fn step_to<S: StateCount>(
         &mut self,
         settings: SolverSettings,
         rtol: f64,
@@ -243,10 +271,12 @@ impl Integrator {
     ) -> Result<(), SolverFailure> {
         let point = &mut self.point;
         let statistics = &mut self.statistics;
+        let n = S::of(point.x.len());
         if !point.derivative_known {
             statistics.evaluations += 1;
-            f(point.at, &point.x, &mut point.derivative);
-            if !all_finite(&point.derivative) {
+            let derivative = &mut point.derivative[..n];
+            f(point.at, &point.x[..n], derivative);
+            if !all_finite(derivative) {
                 // Not kept: an FMU state carries only finite values.
                 point.derivative.fill(0.0);
                 return Err(SolverFailure::NonFinite { time: point.at });
@@ -276,7 +306,7 @@ impl Integrator {
             Method::Auto => &[0, 1, 2, 3],
         };
         let (carried, held) = (&mut self.carried, &mut self.held);
-        self.embedded.advance(
+        self.embedded.advance::<S>(
             pairs,
             rtol,
             f,
@@ -319,7 +349,7 @@ impl Integrator {
             // The end of the last step is t0 + h exactly.
             f(if s == span { t0 + h } else { t0 + s }, x, dx)
         };
-        let result = self.advance(settings, rtol, &mut g, x, 0.0, (span, span));
+        let result = self.advance::<AnyCount>(settings, rtol, &mut g, x, 0.0, (span, span));
         self.landed = Some(result.map_or_else(|failure| t0 + failure.time(), |()| t0 + h));
         result.map_err(|failure| failure.shifted(t0))
     }
@@ -418,6 +448,7 @@ fn axpy(out: &mut [f64], x: &[f64], a: f64, k: &[f64]) {
 
 /// Whether every value is finite: `v * 0` is NaN exactly for an infinite or NaN `v`, and a
 /// sum with a NaN is NaN (one pass without a branch per value).
+#[inline(always)]
 pub(crate) fn all_finite(values: &[f64]) -> bool {
     !values.iter().fold(0.0, |sum, v| sum + v * 0.0).is_nan()
 }

@@ -412,7 +412,7 @@ fn a_landed_point_whose_derivative_is_not_finite_fails_the_next_step_without_mov
     let (target, next) = (1.0, 1.001);
     let s = settings(Method::Auto);
     integrator
-        .advance(s, 1e-8, &mut f, &mut x, 0.999, (target, target))
+        .advance::<AnyCount>(s, 1e-8, &mut f, &mut x, 0.999, (target, target))
         .unwrap();
     assert_eq!(
         integrator.derivative(),
@@ -426,7 +426,7 @@ fn a_landed_point_whose_derivative_is_not_finite_fails_the_next_step_without_mov
         "start, first step size, two stages: not the end"
     );
     let failure = integrator
-        .advance(s, 1e-8, &mut f, &mut x, target, (next, next))
+        .advance::<AnyCount>(s, 1e-8, &mut f, &mut x, target, (next, next))
         .unwrap_err();
     assert_eq!(failure, SolverFailure::NonFinite { time: target });
     assert_eq!(x, landed);
@@ -530,7 +530,7 @@ fn held_steps_answer_the_points_inside_them_within_the_tolerance() {
         for k in 0..20_000 {
             let (now, target) = (k as f64 * 1e-3, (k + 1) as f64 * 1e-3);
             integrator
-                .advance(
+                .advance::<AnyCount>(
                     settings(method),
                     rtol,
                     &mut oscillator,
