@@ -57,7 +57,8 @@ pub fn run(update_readme: bool, only: &[BenchPart]) -> Result<(), String> {
         let label = measured_label(&python)?;
         println!(
             "\nStepping natively (`build-fmu/bench/native_host.c`, dlopen; thread CPU time, medians; \
-             the runtime's share is the step minus evaluations x the bare evaluation of `benches/do_step.rs`):\n"
+             the runtime's share is (fmi2DoStep - evaluations x the bare evaluation of `benches/do_step.rs`) / \
+             fmi2DoStep; with fmi2SetReal, fmi2DoStep is the pair minus fmi2SetReal's own time):\n"
         );
         println!("{}", tables.stepping);
         println!("The lifecycle calls natively (same host; CPU time unless marked wall):\n");
@@ -100,8 +101,9 @@ pub fn run(update_readme: bool, only: &[BenchPart]) -> Result<(), String> {
 }
 
 /// Runs every model's `benches/do_step.rs` and prints its tables; returns the bare
-/// right-hand-side evaluation of each model with states (`BARE` lines), in ns.
-fn do_step_benches() -> Result<HashMap<String, f64>, String> {
+/// right-hand-side evaluation of each model with states on the states of the native host's
+/// two runs, with the inputs unchanged and set before every step (`BARE` lines), in ns.
+fn do_step_benches() -> Result<HashMap<String, crate::bench_native::Bare>, String> {
     let mut rows = Vec::new();
     let mut environment_rows = Vec::new();
     let mut bare = HashMap::new();
@@ -134,8 +136,15 @@ fn do_step_benches() -> Result<HashMap<String, f64>, String> {
         );
         environment_rows.extend(stdout.lines().filter_map(environment_row));
         bare.extend(stdout.lines().filter_map(|line| {
-            let (name, ns) = line.strip_prefix("BARE ")?.split_once(' ')?;
-            Some((name.to_string(), ns.trim().parse().ok()?))
+            let fields: Vec<&str> = line.strip_prefix("BARE ")?.split_whitespace().collect();
+            let [name, unchanged, closed_loop] = fields[..] else {
+                return None;
+            };
+            let bare = crate::bench_native::Bare {
+                unchanged: unchanged.parse().ok()?,
+                closed_loop: closed_loop.parse().ok()?,
+            };
+            Some((name.to_string(), bare))
         }));
     }
     println!("\nOne fmi2DoStep at h = 1 ms, 10 s from the start values, median of 5 runs (`benches/do_step.rs`):\n");

@@ -3,8 +3,9 @@
 //! gets a modelDescription.xml of its own here, so that fmpy loads it too) and the native
 //! host `build-fmu/bench/native_host.c` (dlopen, as a simulator does), runs the host on every
 //! model's released library and on the fixture, and prints two Markdown tables: stepping
-//! (ns per fmi2DoStep, evaluations per step, the runtime's overhead beyond its right-hand-side
-//! evaluations) and the lifecycle calls (FMU state get + set, fmi2GetReal/fmi2SetReal per
+//! (ns per fmi2DoStep, evaluations per step, the runtime's share beyond its right-hand-side
+//! evaluations, with the inputs unchanged and in a closed loop that sets every input before
+//! each step; issue 11 item 3: at most 25 % in the closed loop) and the lifecycle calls (FMU state get + set, fmi2GetReal/fmi2SetReal per
 //! value, fmi2Instantiate + fmi2FreeInstance, resident memory of the first and of each further
 //! instance, `.so` size). Goals (issue 11 item 4, issue 10 item 4): state get + set at most
 //! 100 ns, fmi2GetReal at most 2x the fixture per value, instantiate + free under 2 us, the
@@ -80,6 +81,25 @@ pub fn build_euler_fmu(python: &Path) -> Result<PathBuf, String> {
     std::fs::write(&description, euler_model_description())
         .map_err(|e| format!("{}: {e}", description.display()))?;
     Ok(dir)
+}
+
+/// One bare right-hand-side evaluation [ns] on the states of the native host's two runs:
+/// with the inputs unchanged, and set before every step (`benches/do_step.rs`).
+#[derive(Clone, Copy, Debug)]
+pub struct Bare {
+    pub unchanged: f64,
+    pub closed_loop: f64,
+}
+
+/// The runtime's share of a step of `step_ns` beyond `evaluations` of `bare_ns` each, "-"
+/// without a bare cost or a step.
+fn runtime_share(step_ns: f64, evaluations: f64, bare_ns: Option<f64>) -> String {
+    match bare_ns {
+        Some(bare) if step_ns > 0.0 && evaluations >= 0.0 => {
+            format!("{:.0} %", 100.0 * (step_ns - evaluations * bare) / step_ns)
+        }
+        _ => "-".to_string(),
+    }
 }
 
 /// One FMU's figures, as the native host prints them (`key=value`).
@@ -170,13 +190,13 @@ fn shipped_library(fmu_dir: &Path, name: &str) -> Result<PathBuf, String> {
 
 /// Runs the native host on every packaged model's library (from the `.fmu` files in
 /// `fmu_dir`) and on the fixture in `euler` (from [`build_euler_fmu`]); `bare` is each
-/// model's bare right-hand-side evaluation in ns on the states of the same trajectory
+/// model's bare right-hand-side evaluation on the states of the same runs
 /// (`benches/do_step.rs`, `BARE` lines).
 pub fn run(
     python: &Path,
     fmu_dir: &Path,
     euler: &Path,
-    bare: &HashMap<String, f64>,
+    bare: &HashMap<String, Bare>,
 ) -> Result<Tables, String> {
     let headers = crate::header_check::official_headers(python)?;
     let host = target_dir().join("bench/native_host");
@@ -200,6 +220,7 @@ pub fn run(
                 .filter(|v| v.causality == Causality::Input)
                 .map(|v| v.value_reference),
         );
+        let input_count = inputs.split(',').filter(|vr| *vr != "-").count();
         let figures = run_host(&host, &library, &guid, &outputs, &inputs)?;
         let size = std::fs::metadata(&library)
             .map_err(|e| format!("{}: {e}", library.display()))?
@@ -207,6 +228,7 @@ pub fn run(
         rows.push((
             model.name(),
             figures,
+            input_count,
             Some(size),
             bare.get(model.name()).copied(),
         ));
@@ -214,31 +236,44 @@ pub fn run(
     let fixture_size = std::fs::metadata(&fixture_library).map(|m| m.len()).ok();
     let fixture_name = "C fixture (forward Euler)";
     let mut stepping = String::from(
-        "| FMU | fmi2DoStep(1 ms) [ns] | RHS evaluations per step | bare RHS evaluation [ns] | runtime's share beyond the evaluations | with fmi2SetReal of every input [ns] | evaluations per step then |\n\
-         |---|---:|---:|---:|---:|---:|---:|\n",
+        "| FMU | inputs unchanged: fmi2DoStep(1 ms) [ns] | RHS evaluations per step | bare RHS evaluation [ns] | runtime's share | closed loop: fmi2SetReal(every input) + fmi2DoStep [ns] | of it fmi2SetReal [ns] | RHS evaluations per step | bare RHS evaluation [ns] | runtime's share of fmi2DoStep |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     let mut lifecycle = String::from(
         "| FMU | fmi2GetFMUstate + fmi2SetFMUstate [ns] | fmi2GetReal per value [ns] | vs the C fixture | fmi2SetReal per value [ns] | fmi2Instantiate + fmi2FreeInstance [ns] (wall) | first instance [KiB] (heap) | each further instance [B] (heap) | .so [KiB] |\n\
          |---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
-    let all = std::iter::once((fixture_name, &fixture, fixture_size, None))
-        .chain(rows.iter().map(|(n, f, s, b)| (*n, f, *s, *b)));
-    for (name, f, size, bare) in all {
-        let overhead = match bare {
-            Some(bare) if f.get("do_step_ns") > 0.0 => format!(
-                "{:.0} %",
-                100.0 * (f.get("do_step_ns") - f.get("evaluations_per_step") * bare)
-                    / f.get("do_step_ns")
-            ),
-            _ => "-".to_string(),
-        };
+    let all = std::iter::once((fixture_name, &fixture, 1, fixture_size, None))
+        .chain(rows.iter().map(|(n, f, i, s, b)| (*n, f, *i, *s, *b)));
+    let show_bare = |bare: Option<f64>| bare.map_or("-".to_string(), |b| format!("{b:.1}"));
+    for (name, f, input_count, size, bare) in all {
+        // fmi2SetReal's own time per call (from the lifecycle loop's time per value), to take
+        // out of the closed loop's pair of calls.
+        let set_ns = f.get("set_real_ns") * input_count as f64;
+        let closed_loop_ns = f.get("do_step_set_ns") - set_ns;
         stepping += &format!(
-            "| {name} | {} | {} | {} | {overhead} | {} | {} |\n",
+            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             f.show("do_step_ns", 0),
             f.show("evaluations_per_step", 2),
-            bare.map_or("-".to_string(), |b| format!("{b:.1}")),
+            show_bare(bare.map(|b| b.unchanged)),
+            runtime_share(
+                f.get("do_step_ns"),
+                f.get("evaluations_per_step"),
+                bare.map(|b| b.unchanged)
+            ),
             f.show("do_step_set_ns", 0),
+            if input_count > 0 && set_ns >= 0.0 {
+                format!("{set_ns:.0}")
+            } else {
+                "-".to_string()
+            },
             f.show("evaluations_per_step_set", 2),
+            show_bare(bare.map(|b| b.closed_loop)),
+            runtime_share(
+                closed_loop_ns,
+                f.get("evaluations_per_step_set"),
+                bare.map(|b| b.closed_loop)
+            ),
         );
         let get_ratio = f.get("get_real_ns") / fixture.get("get_real_ns");
         lifecycle += &format!(
