@@ -199,6 +199,23 @@ mod tests {
         WITH_ARRAY.check().unwrap();
     }
 
+    /// The compiled lookup's FMI 3.0 counts (what fmi3GetFloat64's fast path reads) agree
+    /// with [`element_of`]: an array's length for its first element, none for the others,
+    /// 1 for every other value reference below the table's end.
+    #[test]
+    fn the_lookup_counts_an_arrays_elements_as_element_of_does() {
+        let lookup = crate::variables::Lookup::of(&WITH_ARRAY);
+        for vr in 0..300 {
+            let expected = match element_of(&WITH_ARRAY, vr) {
+                Some((a, 0)) => Some(a.len as usize),
+                Some(_) => None,
+                None => Some(1),
+            };
+            let expected = expected.filter(|_| vr < 256);
+            assert_eq!(lookup.fmi3_elements(vr), expected, "vr {vr}");
+        }
+    }
+
     #[test]
     fn an_element_is_named_by_its_one_based_indices_in_row_major_order() {
         static MATRIX: Array = Array::new("R", "R11", &[3, 3], "");

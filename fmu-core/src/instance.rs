@@ -15,7 +15,7 @@ use std::marker::PhantomData;
 use std::path::PathBuf;
 
 use crate::c_types::Status;
-use crate::call_sequence::{InstanceState, Interface, Standard};
+use crate::call_sequence::{ApiFunction, InstanceState, Interface, Standard};
 use crate::declaration::{ModelDeclaration, Slot};
 use crate::derivatives::{Duals, InputPolynomials};
 use crate::logging::{Category, Logger};
@@ -24,11 +24,24 @@ use crate::model::{Model, Slices};
 use crate::solver::settings::RUNTIME_REALS;
 use crate::solver::{all_finite, BeforeStep, Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
 use crate::variables::{
-    places, runtime_enumeration, runtime_real, setter_rule, Lookup, Phase, Place, Variable,
+    places, runtime_enumeration, runtime_real, setter_rule, Column, Lookup, Phase, Place, Variable,
 };
 
 /// The exponent bits of an f64: all ones for an infinity or NaN.
 const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+
+/// The states in which a Real getter (fmi2GetReal, fmi3GetFloat64) may be called on an
+/// instance of `standard` and `interface`: by state, bit `standard` (0 for FMI 2.0, 1 for
+/// FMI 3.0) set where the call sequence allows that standard's getter, the other bit never
+/// (a getter of the other standard is refused): what a getter's fast path tests, fixed when
+/// the instance is made (`ffi::boundary::readable`).
+fn readable_states(standard: Standard, interface: Interface) -> [u8; InstanceState::ALL.len()] {
+    let mask = match standard {
+        Standard::Fmi2 => crate::call_sequence::Function::GetReal.allowed_mask(interface),
+        Standard::Fmi3 => crate::call_sequence_fmi3::Function::GetFloat64.allowed_mask(interface),
+    };
+    InstanceState::ALL.map(|state| (((mask & state.bit()) != 0) as u8) << standard as u8)
+}
 
 /// Holds a model's [`Lookup`] as a constant, evaluated when the library is compiled.
 struct Compiled<M>(PhantomData<M>);
@@ -67,8 +80,10 @@ impl FmiError {
 
 pub type FmiResult<T = Status> = Result<T, FmiError>;
 
-/// The Real values of an instance, by role, in declaration order.
+/// The Real values of an instance, by role, in declaration order. `repr(C)`: five arrays of
+/// one type, laid out as an array of five ([`Values::column_values`]).
 #[derive(Clone, Debug, PartialEq)]
+#[repr(C)]
 pub struct Values {
     pub parameters: Vec<f64>,
     pub inputs: Vec<f64>,
@@ -118,16 +133,15 @@ impl Values {
         ]
     }
 
-    /// Column `column` of [`Values::columns`] (the outputs for any larger number).
+    /// Column `column` of [`Values::columns`], found by an address computation rather than
+    /// a branch per column.
     #[inline(always)]
-    fn column_values(&self, column: usize) -> &[f64] {
-        match column {
-            0 => &self.parameters,
-            1 => &self.inputs,
-            2 => &self.states,
-            3 => &self.derivatives,
-            _ => &self.outputs,
-        }
+    fn column_values(&self, column: Column) -> &[f64] {
+        const _: () = assert!(size_of::<Values>() == size_of::<[Vec<f64>; 5]>());
+        // SAFETY: `repr(C)` with five fields of type `Vec<f64>` and nothing else: the fields
+        // follow each other without padding, which is the layout of `[Vec<f64>; 5]`.
+        let all = unsafe { &*(self as *const Values).cast::<[Vec<f64>; 5]>() };
+        &all[column as usize]
     }
 
     /// Which of [`Values::columns`] holds `slot`, and where.
@@ -182,6 +196,8 @@ pub struct Instance<M: Model> {
     /// The model's GUID, which its serialized FMU states carry.
     guid: &'static str,
     pub state: InstanceState,
+    /// [`readable_states`] of `standard` and `interface`.
+    readable_states: [u8; InstanceState::ALL.len()],
     pub resource_location: Option<PathBuf>,
     pub values: Values,
     /// Whether derivatives and outputs agree with the current parameters, inputs and states.
@@ -222,6 +238,7 @@ impl<M: Model> Instance<M> {
             standard: Standard::Fmi2,
             guid: crate::description::guid::<M>(),
             state: InstanceState::Instantiated,
+            readable_states: readable_states(Standard::Fmi2, Interface::CoSimulation),
             resource_location,
             values: Values::start(decl),
             computed_valid: false,
@@ -245,13 +262,22 @@ impl<M: Model> Instance<M> {
     /// The same instance for another interface (a new instance is a Co-Simulation slave).
     pub fn for_interface(mut self, interface: Interface) -> Instance<M> {
         self.interface = interface;
+        self.readable_states = readable_states(self.standard, interface);
         self
     }
 
     /// The same instance for the functions of another standard (a new instance is FMI 2.0's).
     pub fn for_standard(mut self, standard: Standard) -> Instance<M> {
         self.standard = standard;
+        self.readable_states = readable_states(standard, self.interface);
         self
+    }
+
+    /// Whether a Real getter of `standard` may be called on this instance in its state
+    /// (its call-sequence check, [`readable_states`]: a load and a bit test).
+    #[inline(always)]
+    pub(crate) fn readable_by(&self, standard: Standard) -> bool {
+        self.readable_states[self.state as usize] & 1 << standard as u8 != 0
     }
 
     /// The same instance, carrying another GUID into its serialized FMU states (tests: a
@@ -520,23 +546,80 @@ impl<M: Model> Instance<M> {
     /// `out` partly written, for anything else: [`Instance::get_real`] then answers.
     #[inline(always)]
     pub fn read_reals(&self, vrs: &[u32], out: &mut [f64]) -> bool {
-        if !(self.computed_valid && self.derivatives_valid) {
+        if !self.values_current() {
             return false;
         }
         for (&vr, value) in vrs.iter().zip(out.iter_mut()) {
-            let Some((column, i)) = Compiled::<M>::LOOKUP.column(vr) else {
+            let Some(read) = self.read_real(vr) else {
                 return false;
             };
-            let Some(&read) = self.values.column_values(column).get(i) else {
-                return false;
-            };
-            // Finite: an exponent that is not all ones (bits, not a float compare).
-            if read.to_bits() & EXPONENT == EXPONENT {
-                return false;
-            }
             *value = read;
         }
         true
+    }
+
+    /// fmi3GetFloat64's fast path: [`Instance::read_reals`] for FMI 3.0's value references,
+    /// where an array's stands for its elements ([`crate::arrays`]), `out` exactly as many
+    /// values as they have; `false` for anything else (then [`Instance::get_real`] through
+    /// the full call answers, which also refuses another element of an array and a wrong
+    /// count). The independent variable `time` is left to the full call.
+    #[inline(always)]
+    pub fn read_elements(&self, vrs: &[u32], out: &mut [f64]) -> bool {
+        if !self.values_current() {
+            return false;
+        }
+        let mut at = 0;
+        for &vr in vrs {
+            let Some(elements) = Compiled::<M>::LOOKUP.fmi3_elements(vr) else {
+                return false;
+            };
+            let Some(values) = out.get_mut(at..at + elements) else {
+                return false;
+            };
+            if !self.read_reals_from(vr, values) {
+                return false;
+            }
+            at += elements;
+        }
+        at == out.len()
+    }
+
+    /// The values of the variables `first`, `first + 1`, ... into `out` ([`Instance::read_real`]
+    /// each), the common case of one value apart.
+    #[inline(always)]
+    fn read_reals_from(&self, first: u32, out: &mut [f64]) -> bool {
+        if let [value] = out {
+            let Some(read) = self.read_real(first) else {
+                return false;
+            };
+            *value = read;
+            return true;
+        }
+        for (vr, value) in (first..).zip(out) {
+            let Some(read) = self.read_real(vr) else {
+                return false;
+            };
+            *value = read;
+        }
+        true
+    }
+
+    /// Whether the derivatives and outputs are up to date (a getter's fast path reads only
+    /// then).
+    #[inline(always)]
+    fn values_current(&self) -> bool {
+        self.computed_valid && self.derivatives_valid
+    }
+
+    /// The value of the model variable `vr` when it is in the lookup table and finite (the
+    /// fast paths' one read), with no floating-point arithmetic.
+    #[inline(always)]
+    fn read_real(&self, vr: u32) -> Option<f64> {
+        let (column, i) = Compiled::<M>::LOOKUP.entry(vr)?;
+        // No variable there: NO_INDEX, past the end of every column.
+        let bits = self.values.column_values(column).get(i)?.to_bits();
+        // Finite: an exponent that is not all ones (bits, not a float compare).
+        (bits & EXPONENT != EXPONENT).then_some(f64::from_bits(bits))
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {

@@ -49,6 +49,9 @@ impl Category {
 
 const LOG_ALL: usize = 6;
 
+/// Every bit of [`Logger`]'s `enabled`.
+const ALL_CATEGORIES: u8 = (1 << CATEGORIES.len()) - 1;
+
 /// The host's logger and what it wants to hear.
 /// The host's logging function: FMI 2.0's (instance name, printf format) or FMI 3.0's
 /// (`logMessage`: plain text, no instance name).
@@ -62,8 +65,9 @@ pub struct Logger {
     callback: Callback,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
-    /// One flag per entry of [`CATEGORIES`].
-    enabled: [bool; CATEGORIES.len()],
+    /// One bit per entry of [`CATEGORIES`] (bit `i` for entry `i`): a call's test of its
+    /// category and `logAll` is one instruction.
+    enabled: u8,
 }
 
 /// Doubles `%` (hosts format the message with printf) and `#` (FMI's `#r12#` value-reference
@@ -92,7 +96,7 @@ impl Logger {
             callback: Callback::Fmi2(callback),
             environment,
             instance_name,
-            enabled: [false; CATEGORIES.len()],
+            enabled: 0,
         };
         logger.set_all(logging_on);
         logger
@@ -109,7 +113,7 @@ impl Logger {
             callback: Callback::Fmi3(callback),
             environment,
             instance_name,
-            enabled: [false; CATEGORIES.len()],
+            enabled: 0,
         };
         logger.set_all(logging_on);
         logger
@@ -120,7 +124,7 @@ impl Logger {
     }
 
     pub fn set_all(&mut self, on: bool) {
-        self.enabled = [on; CATEGORIES.len()];
+        self.enabled = if on { ALL_CATEGORIES } else { 0 };
     }
 
     /// Turns one category on or off; `false` when no such category is declared.
@@ -131,15 +135,20 @@ impl Logger {
                 true
             }
             Some(i) => {
-                self.enabled[i] = on;
+                if on {
+                    self.enabled |= 1 << i;
+                } else {
+                    self.enabled &= !(1 << i);
+                }
                 true
             }
             None => false,
         }
     }
 
+    #[inline(always)]
     pub fn is_enabled(&self, category: Category) -> bool {
-        self.enabled[category as usize] || self.enabled[LOG_ALL]
+        self.enabled & (1 << category as usize | 1 << LOG_ALL) != 0
     }
 
     /// Sends a message when its category is on. Errors, fatal errors and discards (a step

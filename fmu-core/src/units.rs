@@ -100,7 +100,8 @@ const PER_SECOND_TABLE: &[(Unit, Unit)] = &[
     (JOULE, WATT),
 ];
 
-const fn same_name(a: &str, b: &str) -> bool {
+/// Whether two names are the same (`==` of `str`, which a `const fn` cannot call).
+pub(crate) const fn same_name(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
         return false;

@@ -20,6 +20,7 @@ use crate::solver::settings::{
     RuntimeEnumeration, RuntimeReal, FIRST_RESERVED_VALUE_REFERENCE, RUNTIME_ENUMERATIONS,
     RUNTIME_REALS,
 };
+use crate::units::same_name;
 
 /// Where a variable's value lives: in the model's values, or among the runtime's parameters
 /// (an index into [`RUNTIME_ENUMERATIONS`] or [`RUNTIME_REALS`]).
@@ -529,24 +530,110 @@ const DIRECT: usize = 256;
 
 /// Where each value reference of a model lives, computed when the library is compiled
 /// (`const fn`): no table is built or sorted when an instance is created, and a value
-/// reference below [`DIRECT`] is found by one index. 512 bytes per model.
+/// reference below [`DIRECT`] is found by one index. 1 KiB per model.
 pub struct Lookup {
-    /// By value reference: 0 for none, else the slot's kind (1 parameter, 2 input, 3 state,
-    /// 4 derivative, 5 output) times 4096 plus its index.
-    direct: [u16; DIRECT],
+    /// By value reference: the column and index of its slot, or [`NONE`].
+    direct: [Entry; DIRECT],
 }
 
-const fn packed(kind: u16, index: usize) -> u16 {
+/// The five kinds of [`Slot`], numbered as an instance's value arrays are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Column {
+    Parameter,
+    Input,
+    State,
+    Derivative,
+    Output,
+}
+
+/// One value reference of a [`Lookup`].
+#[derive(Clone, Copy)]
+struct Entry {
+    index: u16,
+    column: Column,
+    /// How many scalars the value reference stands for in FMI 3.0 ([`crate::arrays`]): 1,
+    /// the length of the array it is the first element of, or 0 for another element of an
+    /// array (and an array of more than 255 elements), which FMI 3.0's fast path leaves to
+    /// the full call.
+    fmi3_elements: u8,
+}
+
+/// The index of a value reference that is no model variable: past the end of every column
+/// (a read of it fails the bounds check every read makes anyway).
+pub const NO_INDEX: usize = u16::MAX as usize;
+
+/// The entry of a value reference that is no model variable.
+const NONE: Entry = Entry {
+    index: NO_INDEX as u16,
+    column: Column::Parameter,
+    fmi3_elements: 1,
+};
+
+const fn put(direct: &mut [Entry; DIRECT], vr: u32, column: Column, index: usize) {
     assert!(
         index < 4096,
         "a model with 4096 or more variables of one kind"
     );
-    (kind << 12) | index as u16
+    if (vr as usize) < DIRECT {
+        direct[vr as usize].index = index as u16;
+        direct[vr as usize].column = column;
+    }
 }
 
-const fn put(direct: &mut [u16; DIRECT], vr: u32, code: u16) {
-    if (vr as usize) < DIRECT {
-        direct[vr as usize] = code;
+/// The value reference of the scalar `name` of `decl` (an array's first element), if any.
+const fn value_reference_of(decl: &ModelDeclaration, name: &str) -> Option<u32> {
+    let mut i = 0;
+    while i < decl.parameters.len() {
+        if same_name(decl.parameters[i].name, name) {
+            return Some(decl.parameters[i].value_reference);
+        }
+        i += 1;
+    }
+    i = 0;
+    while i < decl.inputs.len() {
+        if same_name(decl.inputs[i].name, name) {
+            return Some(decl.inputs[i].value_reference);
+        }
+        i += 1;
+    }
+    i = 0;
+    while i < decl.states.len() {
+        if same_name(decl.states[i].name, name) {
+            return Some(decl.states[i].value_reference);
+        }
+        i += 1;
+    }
+    i = 0;
+    while i < decl.outputs.len() {
+        if same_name(decl.outputs[i].name, name) {
+            return Some(decl.outputs[i].value_reference);
+        }
+        i += 1;
+    }
+    None
+}
+
+/// Marks the arrays of `decl` in `direct`: the first element's entry counts the array's
+/// elements, the others' 0 (as [`crate::arrays::element_of`] places them).
+const fn put_arrays(direct: &mut [Entry; DIRECT], decl: &ModelDeclaration) {
+    let mut a = 0;
+    while a < decl.arrays.len() {
+        let len = decl.arrays[a].len();
+        if let Some(first) = value_reference_of(decl, decl.arrays[a].first) {
+            let mut k = 0;
+            while k < len {
+                let vr = first as usize + k;
+                if vr < DIRECT {
+                    direct[vr].fmi3_elements = match k {
+                        0 if len <= u8::MAX as usize => len as u8,
+                        _ => 0,
+                    };
+                }
+                k += 1;
+            }
+        }
+        a += 1;
     }
 }
 
@@ -554,37 +641,67 @@ impl Lookup {
     /// The lookup of the model `decl` declares (its value references are unique:
     /// [`ModelDeclaration::check`]).
     pub const fn of(decl: &ModelDeclaration) -> Lookup {
-        let mut direct = [0u16; DIRECT];
+        let mut direct = [NONE; DIRECT];
         let mut i = 0;
         while i < decl.parameters.len() {
-            put(
-                &mut direct,
-                decl.parameters[i].value_reference,
-                packed(1, i),
-            );
+            let vr = decl.parameters[i].value_reference;
+            put(&mut direct, vr, Column::Parameter, i);
             i += 1;
         }
         i = 0;
         while i < decl.inputs.len() {
-            put(&mut direct, decl.inputs[i].value_reference, packed(2, i));
-            i += 1;
-        }
-        i = 0;
-        while i < decl.states.len() {
-            put(&mut direct, decl.states[i].value_reference, packed(3, i));
             put(
                 &mut direct,
-                decl.states[i].derivative_value_reference,
-                packed(4, i),
+                decl.inputs[i].value_reference,
+                Column::Input,
+                i,
             );
             i += 1;
         }
         i = 0;
-        while i < decl.outputs.len() {
-            put(&mut direct, decl.outputs[i].value_reference, packed(5, i));
+        while i < decl.states.len() {
+            put(
+                &mut direct,
+                decl.states[i].value_reference,
+                Column::State,
+                i,
+            );
+            let derivative = decl.states[i].derivative_value_reference;
+            put(&mut direct, derivative, Column::Derivative, i);
             i += 1;
         }
+        i = 0;
+        while i < decl.outputs.len() {
+            put(
+                &mut direct,
+                decl.outputs[i].value_reference,
+                Column::Output,
+                i,
+            );
+            i += 1;
+        }
+        put_arrays(&mut direct, decl);
         Lookup { direct }
+    }
+
+    /// The column and index of the model variable `vr`, for a value reference below
+    /// [`DIRECT`]; for any other value reference below it, [`NO_INDEX`] (which no column
+    /// reaches: a read that checks its bounds needs no second check); `None` at or above it
+    /// (then ask [`Lookup::place`]).
+    #[inline(always)]
+    pub fn entry(&self, vr: u32) -> Option<(Column, usize)> {
+        let entry = self.direct.get(vr as usize)?;
+        Some((entry.column, entry.index as usize))
+    }
+
+    /// How many scalars (from `vr` on) the FMI 3.0 value reference `vr` stands for, for a
+    /// value reference below [`DIRECT`] that FMI 3.0's fast path may read: 1 for a scalar
+    /// (or no variable: its read fails), an array's length for its first element; `None`
+    /// for another element of an array and at or above [`DIRECT`].
+    #[inline(always)]
+    pub fn fmi3_elements(&self, vr: u32) -> Option<usize> {
+        let entry = self.direct.get(vr as usize)?;
+        (entry.fmi3_elements != 0).then_some(entry.fmi3_elements as usize)
     }
 
     /// The fast path of [`Lookup::place`] for a model variable with a value reference below
@@ -592,24 +709,24 @@ impl Lookup {
     /// and its index; `None` for anything else (then ask [`Lookup::place`]).
     #[inline(always)]
     pub fn column(&self, vr: u32) -> Option<(usize, usize)> {
-        let code = *self.direct.get(vr as usize)?;
-        let kind = (code >> 12) as usize;
-        (kind != 0).then(|| (kind - 1, (code & 0xfff) as usize))
+        let (column, index) = self.entry(vr)?;
+        (index != NO_INDEX).then_some((column as usize, index))
     }
 
     /// Where the variable `vr` of the FMU of `decl` (the declaration this lookup was made
     /// of) lives, `None` when it has none.
     #[inline(always)]
     pub fn place(&self, decl: &ModelDeclaration, vr: u32) -> Option<Place> {
-        if let Some(&code) = self.direct.get(vr as usize) {
-            let i = (code & 0xfff) as usize;
-            return Some(Place::Model(match code >> 12 {
-                1 => Slot::Parameter(i),
-                2 => Slot::Input(i),
-                3 => Slot::State(i),
-                4 => Slot::Derivative(i),
-                5 => Slot::Output(i),
-                _ => return None,
+        if let Some((column, i)) = self.entry(vr) {
+            if i == NO_INDEX {
+                return None;
+            }
+            return Some(Place::Model(match column {
+                Column::Parameter => Slot::Parameter(i),
+                Column::Input => Slot::Input(i),
+                Column::State => Slot::State(i),
+                Column::Derivative => Slot::Derivative(i),
+                Column::Output => Slot::Output(i),
             }));
         }
         if vr >= FIRST_RESERVED_VALUE_REFERENCE {

@@ -9,7 +9,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use crate::fenv::FmuEnvironment;
 
 use crate::c_types::*;
-use crate::call_sequence::{ApiFunction, InstanceState};
+use crate::call_sequence::{ApiFunction, InstanceState, Standard};
 use crate::instance::{FmiError, FmiResult, Instance};
 use crate::logging::Category;
 use crate::marking::{Marked, Owners, Refusal};
@@ -80,29 +80,37 @@ unsafe fn other_component<'a, M: Model>(
     }
 }
 
-/// The `logFmiCall` line of a call, with its arguments, when that category is on (the line
-/// is written out of line: a call without it stays short).
+/// Whether a call on `c` is to write its `logFmiCall` line: `c` is an instance of `M` with
+/// that category on (anything else is refused by the call itself, without this line).
 ///
 /// # Safety
 /// `c` is NULL or a pointer the host got from an `fmi2Instantiate`.
 #[inline(always)]
-pub unsafe fn log_call<M: Model>(c: fmi2Component, describe: impl FnOnce() -> String) {
+pub unsafe fn logs_calls<M: Model>(c: fmi2Component) -> bool {
     if c.is_null() {
-        return;
+        return false;
     }
-    let owner = Owners::<M>::COMPONENT;
-    if let Some(component) = Marked::<Instance<M>>::of_owner(c, owner) {
-        let logger = &component.value.logger;
-        if logger.is_enabled(Category::FmiCall) {
-            log_fmi_call(logger, describe);
-        }
+    match Marked::<Instance<M>>::of_owner(c, Owners::<M>::COMPONENT) {
+        Some(component) => component.value.logger.is_enabled(Category::FmiCall),
+        None => false,
     }
 }
 
-#[cold]
-#[inline(never)]
-fn log_fmi_call(logger: &crate::logging::Logger, describe: impl FnOnce() -> String) {
-    logger.log(Status::Ok, Category::FmiCall, &describe());
+/// Writes `line`, the `logFmiCall` line of a call on `c` with its arguments, when that
+/// category is on (the export macros call it out of line, after [`logs_calls`]).
+///
+/// # Safety
+/// `c` is NULL or a pointer the host got from an `fmi2Instantiate`.
+pub unsafe fn log_call<M: Model>(c: fmi2Component, line: &str) {
+    if c.is_null() {
+        return;
+    }
+    if let Some(component) = Marked::<Instance<M>>::of_owner(c, Owners::<M>::COMPONENT) {
+        component
+            .value
+            .logger
+            .log(Status::Ok, Category::FmiCall, line);
+    }
 }
 
 /// Runs one FMI call on an instance: pointer and call-sequence checks, panic catching, the
@@ -136,26 +144,27 @@ pub(crate) unsafe fn call<M: Model, F: ApiFunction>(
 #[inline(always)]
 fn callable<M: Model, F: ApiFunction>(instance: &Instance<M>, function: F) -> bool {
     instance.standard == F::STANDARD
-        && function.allowed_mask(instance.interface) & instance.state.bit() != 0
+        && (function.allowed_mask(instance.interface) as u32 >> instance.state as u32) & 1 != 0
 }
 
-/// The instance behind `c` when `function` may be called on it: the common case of
-/// [`call`]'s checks, for a fast path that cannot fail, panic or compute (a getter's
-/// copy of values); `None` for anything else, which the full call then refuses with its
-/// log line.
+/// The instance behind `c` when a getter of Real values of `standard` (fmi2GetReal,
+/// fmi3GetFloat64) may be called on it: [`call`]'s checks for it (a live instance of this
+/// model, the standard it was created through, a state that allows the call) in a few
+/// instructions ([`Instance::readable_by`]), for a fast path that cannot fail, panic or
+/// compute; `None` for anything else, which the full call then refuses with its log line.
 ///
 /// # Safety
-/// `c` is NULL or a pointer from an `fmi2Instantiate`.
+/// `c` is NULL or a pointer from an `fmi2Instantiate` / `fmi3Instantiate...`.
 #[inline(always)]
-pub(crate) unsafe fn ready<'a, M: Model, F: ApiFunction>(
+pub(crate) unsafe fn readable<'a, M: Model>(
     c: fmi2Component,
-    function: F,
+    standard: Standard,
 ) -> Option<&'a mut Instance<M>> {
     if c.is_null() {
         return None;
     }
     let instance = &mut Marked::<Instance<M>>::of_owner(c, Owners::<M>::COMPONENT)?.value;
-    callable(instance, function).then_some(instance)
+    instance.readable_by(standard).then_some(instance)
 }
 
 /// The refusal of a call of another standard's function, or in a state that does not allow

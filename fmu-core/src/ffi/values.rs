@@ -1,9 +1,9 @@
 //! `fmi2Get*` and `fmi2Set*`: the host's arrays as slices, then the instance's getter or
 //! setter. The models have Real and Integer (the runtime's `solver`) variables only.
 
-use super::boundary::{call, host_slice, host_slice_mut, ready, status, MAX_VALUE_REFERENCES};
+use super::boundary::{call, host_slice, host_slice_mut, readable, status, MAX_VALUE_REFERENCES};
 use crate::c_types::*;
-use crate::call_sequence::{ApiFunction, Function};
+use crate::call_sequence::{ApiFunction, Function, Standard};
 use crate::instance::{FmiError, FmiResult, Instance};
 use crate::model::Model;
 
@@ -45,6 +45,7 @@ unsafe fn set_values<M: Model, T>(
 
 /// # Safety
 /// FMI 2.0 pointer rules.
+#[inline(always)]
 pub unsafe fn get_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -56,8 +57,13 @@ pub unsafe fn get_real<M: Model>(
     // table, every value finite): a copy, and nothing that can fail or compute. Anything
     // else takes the full call, which refuses it with its log line.
     let copied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        match ready::<M, _>(c, Function::GetReal) {
-            Some(instance) if n <= MAX_VALUE_REFERENCES && !vr.is_null() && !values.is_null() => {
+        match readable::<M>(c, Standard::Fmi2) {
+            // At least one value (no call for none is worth a fast path).
+            Some(instance)
+                if n.wrapping_sub(1) < MAX_VALUE_REFERENCES
+                    && !vr.is_null()
+                    && !values.is_null() =>
+            {
                 let vrs = std::slice::from_raw_parts(vr, n);
                 let out = std::slice::from_raw_parts_mut(values, n);
                 instance.read_reals(vrs, out)
@@ -69,6 +75,21 @@ pub unsafe fn get_real<M: Model>(
     if copied {
         return status(Status::Ok);
     }
+    get_real_checked::<M>(c, vr, n, values)
+}
+
+/// [`get_real`] with every check (out of line; `extern "C"`, so that it cannot unwind and
+/// the fast path jumps to it: a tail call, no frame of its own).
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+#[inline(never)]
+unsafe extern "C" fn get_real_checked<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *mut f64,
+) -> fmi2Status {
     get_values(c, Function::GetReal, vr, n, values, Instance::<M>::get_real)
 }
 

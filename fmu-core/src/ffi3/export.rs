@@ -65,12 +65,19 @@ macro_rules! __fmi3_entry_points {
         $($(
             #[no_mangle]
             pub unsafe extern "C" fn $iname(instance: fmi3Instance $(, $iarg: $ity)*) -> $iret {
-                $crate::ffi::log_call::<$model>(instance, &|| {
-                    format!(
+                /// The call with its `logFmiCall` line first, out of line (as FMI 2.0's).
+                #[cold]
+                #[inline(never)]
+                unsafe extern "C" fn logged(instance: fmi3Instance $(, $iarg: $ity)*) -> $iret {
+                    $crate::ffi::log_call::<$model>(instance, &format!(
                         concat!(stringify!($iname), "(instance = {:?}", $(", ", stringify!($iarg), " = {:?}",)* ")"),
                         instance $(, $iarg)*
-                    )
-                });
+                    ));
+                    $crate::ffi3::$ibody::<$model>(instance $(, $iarg)*)
+                }
+                if $crate::ffi::logs_calls::<$model>(instance) {
+                    return logged(instance $(, $iarg)*);
+                }
                 $crate::ffi3::$ibody::<$model>(instance $(, $iarg)*)
             }
         )*)*

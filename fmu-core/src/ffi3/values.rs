@@ -6,16 +6,55 @@
 
 use super::{call, elements};
 use crate::c_types::*;
+use crate::call_sequence::Standard;
 use crate::call_sequence_fmi3::Function;
 use crate::description::TIME_VALUE_REFERENCE;
-use crate::ffi::boundary::{host_slice, host_slice_mut};
+use crate::ffi::boundary::{host_slice, host_slice_mut, readable, status, MAX_VALUE_REFERENCES};
 use crate::ffi::values::no_variables_of_type;
 use crate::instance::FmiError;
 use crate::model::Model;
 
 /// # Safety
 /// FMI 3.0 pointer rules.
+#[inline(always)]
 pub unsafe fn get_float64<M: Model>(
+    instance: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: size_t,
+    values: *mut fmi3Float64,
+    n_values: size_t,
+) -> fmi3Status {
+    // fmi2GetReal's fast path (`crate::ffi::values::get_real`), an array's value reference
+    // standing for its elements: a copy when everything is as usual, else the full call.
+    let copied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        match readable::<M>(instance, Standard::Fmi3) {
+            Some(inst)
+                if n.wrapping_sub(1) < MAX_VALUE_REFERENCES
+                    && n_values <= MAX_VALUE_REFERENCES
+                    && !vr.is_null()
+                    && !values.is_null() =>
+            {
+                let vrs = std::slice::from_raw_parts(vr, n);
+                let out = std::slice::from_raw_parts_mut(values, n_values);
+                inst.read_elements(vrs, out)
+            }
+            _ => false,
+        }
+    }))
+    .unwrap_or(false);
+    if copied {
+        return status(Status::Ok);
+    }
+    get_float64_checked::<M>(instance, vr, n, values, n_values)
+}
+
+/// [`get_float64`] with every check (out of line; `extern "C"`, so that it cannot unwind
+/// and the fast path jumps to it).
+///
+/// # Safety
+/// FMI 3.0 pointer rules.
+#[inline(never)]
+unsafe extern "C" fn get_float64_checked<M: Model>(
     instance: fmi3Instance,
     vr: *const fmi3ValueReference,
     n: size_t,

@@ -663,6 +663,138 @@ fn the_getters_fast_path_reads_what_the_full_getter_reads_or_declines() {
     refused(inst.get_real(&[y], &mut one), "is not finite");
 }
 
+/// The driven pendulum with its outputs as one FMI 3.0 array, `y` (`y1`, `y2`).
+struct WithArrays;
+
+impl crate::model::Variables for WithArrays {
+    const DECLARATION: ModelDeclaration = ModelDeclaration {
+        arrays: &[crate::declaration::Array::new("y", "y1", &[2], "")],
+        ..<DrivenPendulum as crate::model::Variables>::DECLARATION
+    };
+    type Parameters<T: Copy> = <DrivenPendulum as crate::model::Variables>::Parameters<T>;
+    type Inputs<T: Copy> = <DrivenPendulum as crate::model::Variables>::Inputs<T>;
+    type States<T: Copy> = <DrivenPendulum as crate::model::Variables>::States<T>;
+    type Outputs<T: Copy> = <DrivenPendulum as crate::model::Variables>::Outputs<T>;
+}
+
+impl Model for WithArrays {
+    fn derivatives<T: crate::model::Differentiable>(
+        p: &Self::Parameters<T>,
+        u: &Self::Inputs<T>,
+        x: &Self::States<T>,
+        dx: &mut Self::States<T>,
+    ) {
+        DrivenPendulum::derivatives(p, u, x, dx)
+    }
+
+    fn outputs<T: crate::model::Scalar>(
+        p: &Self::Parameters<T>,
+        u: &Self::Inputs<T>,
+        x: &Self::States<T>,
+        y: &mut Self::Outputs<T>,
+    ) {
+        DrivenPendulum::outputs(p, u, x, y)
+    }
+}
+
+/// fmi3GetFloat64's fast path ([`Instance::read_elements`]) reads what the full getter reads
+/// for FMI 3.0's value references, an array's standing for its elements, or declines: another
+/// element of an array, a count that is not the elements', `time`, the runtime's parameters,
+/// values not computed, a value that is not finite.
+#[test]
+fn the_fmi3_getters_fast_path_reads_arrays_as_the_full_getter_does_or_declines() {
+    let decl = &<WithArrays as crate::model::Variables>::DECLARATION;
+    decl.check().unwrap();
+    let mut inst = new_instance::<WithArrays>(Interface::CoSimulation).for_standard(Standard::Fmi3);
+    let mut out = vec![0.0; 9];
+    assert!(
+        !inst.read_elements(&[Y1], &mut out[..1]),
+        "not computed yet"
+    );
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.exit_initialization_mode().unwrap();
+    for _ in 0..3 {
+        inst.do_step(inst.time, 0.05).unwrap();
+    }
+    // The FMI 3.0 variables: the array y (7), the scalars k, c, u, x1, x2, der(x1),
+    // der(x2); in any order, repeated.
+    let cases: [&[u32]; 5] = [
+        &[0, 1, U, X1, X2, 5, DER_X2, Y1],
+        &[Y1],
+        &[Y1, X1, 0, Y1],
+        &[DER_X2, 5],
+        &[],
+    ];
+    for vrs in cases {
+        let scalars = crate::arrays::element_references(decl, "f", vrs, ("n", 0))
+            .err()
+            .map(|_| {
+                let n = vrs.iter().map(|&vr| crate::arrays::len_of(decl, vr)).sum();
+                crate::arrays::element_references(decl, "f", vrs, ("n", n)).unwrap()
+            })
+            .unwrap_or_default()
+            .into_owned();
+        let mut full = vec![0.0; scalars.len()];
+        inst.get_real(&scalars, &mut full).unwrap();
+        let mut fast = vec![f64::NAN; scalars.len()];
+        assert!(inst.read_elements(vrs, &mut fast), "{vrs:?}");
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&fast), bits(&full), "{vrs:?} as {scalars:?}");
+        // One value more or less than the elements: the full call refuses the count.
+        let mut wrong = vec![0.0; scalars.len() + 1];
+        assert!(!inst.read_elements(vrs, &mut wrong), "{vrs:?} count + 1");
+        if !scalars.is_empty() {
+            assert!(!inst.read_elements(vrs, &mut wrong[..scalars.len() - 1]));
+        }
+    }
+    let (mut one, mut two) = ([0.0], [0.0; 2]);
+    assert!(
+        !inst.read_elements(&[8], &mut one),
+        "y2 is y[2]: not an FMI 3.0 variable"
+    );
+    let time = crate::description::TIME_VALUE_REFERENCE;
+    assert!(!inst.read_elements(&[time], &mut one), "time");
+    assert!(!inst.read_elements(&[999], &mut one), "no variable");
+    inst.values.outputs[1] = f64::NAN;
+    assert!(!inst.read_elements(&[Y1], &mut two), "y[2] not finite");
+    refused(inst.get_real(&[Y1, 8], &mut two), "is not finite");
+    // Without arrays (FMI 2.0's model), every value reference is one value.
+    let mut plain = initialized(Interface::CoSimulation).for_standard(Standard::Fmi3);
+    assert!(plain.read_elements(&[X2, X1], &mut two));
+    assert_eq!(two.map(f64::to_bits).to_vec(), reals(&mut plain, &[X2, X1]));
+}
+
+/// The getters' fast paths check the call sequence by a table fixed at instantiation
+/// ([`readable_states`]): it agrees with the call-sequence tables of both standards for every
+/// interface and state, and refuses the other standard's getter.
+#[test]
+fn the_getters_state_check_is_the_call_sequence_tables() {
+    use crate::call_sequence::{allowed_mask, Function as Fmi2};
+    use crate::call_sequence_fmi3::Function as Fmi3;
+    for standard in [Standard::Fmi2, Standard::Fmi3] {
+        for interface in [Interface::ModelExchange, Interface::CoSimulation] {
+            let mut inst = instance(interface).for_standard(standard);
+            for state in InstanceState::ALL {
+                inst.state = state;
+                let fmi2 = allowed_mask(interface, Fmi2::GetReal) & state.bit() != 0;
+                let fmi3 = Fmi3::GetFloat64.allowed_mask(interface) & state.bit() != 0;
+                let case = format!("{standard:?} {interface:?} {state:?}");
+                assert_eq!(
+                    inst.readable_by(Standard::Fmi2),
+                    standard == Standard::Fmi2 && fmi2,
+                    "{case}"
+                );
+                assert_eq!(
+                    inst.readable_by(Standard::Fmi3),
+                    standard == Standard::Fmi3 && fmi3,
+                    "{case}"
+                );
+            }
+        }
+    }
+}
+
 /// A step that the integrator gives up on part of the way (more internal steps than it
 /// takes), and one whose input overflows its first stage: FMI 2.0 keeps the last accepted
 /// point and refuses further steps (stepFailed); FMI 3.0 is back where the step started,
