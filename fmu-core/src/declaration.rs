@@ -250,6 +250,25 @@ impl Rule {
             .map_err(|rule| format!("= {value} is refused: it {rule}"))
     }
 
+    /// Whether the value of these bits obeys the rule: [`Rule::check`]'s answer from the
+    /// bits alone, with no floating-point compare (a setter's fast path runs in the host's
+    /// floating-point environment).
+    #[inline(always)]
+    pub const fn accepts_bits(self, bits: u64) -> bool {
+        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+        const SIGN: u64 = 1 << 63;
+        if bits & EXPONENT == EXPONENT {
+            return false;
+        }
+        match self {
+            Rule::Finite => true,
+            // > 0: no sign, not zero.
+            Rule::Positive => bits & SIGN == 0 && bits != 0,
+            // >= 0: no sign, or -0.
+            Rule::NonNegative => bits & SIGN == 0 || bits == SIGN,
+        }
+    }
+
     /// `Ok` when `value` obeys the rule, else the rule in words.
     pub fn check(self, value: f64) -> Result<(), &'static str> {
         if !value.is_finite() {
@@ -681,5 +700,43 @@ impl ModelDeclaration {
             }
         }
         units
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A rule's test on the bits says what its test on the value says, for the values at the
+    /// edges (signed zeros, the smallest and largest, infinities, NaNs).
+    #[test]
+    fn a_rules_test_of_the_bits_is_its_test_of_the_value() {
+        let edges = [
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            1.0,
+            -1.0,
+            f64::MAX,
+            f64::MIN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -f64::NAN,
+            f64::from_bits(0x7ff0_0000_0000_0001),
+        ];
+        for rule in [Rule::Finite, Rule::Positive, Rule::NonNegative] {
+            for value in edges {
+                assert_eq!(
+                    rule.accepts_bits(value.to_bits()),
+                    rule.check(value).is_ok(),
+                    "{rule:?} {value:e} ({:#x})",
+                    value.to_bits()
+                );
+            }
+        }
     }
 }

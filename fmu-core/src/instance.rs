@@ -24,23 +24,58 @@ use crate::model::{Model, Slices};
 use crate::solver::settings::RUNTIME_REALS;
 use crate::solver::{all_finite, BeforeStep, Integrator, SolverSettings, MIN_RELATIVE_TOLERANCE};
 use crate::variables::{
-    places, runtime_enumeration, runtime_real, setter_rule, Column, Lookup, Phase, Place, Variable,
+    may_set, places, runtime_enumeration, runtime_real, setter_rule, Causality, Column, Lookup,
+    Phase, Place, Variable,
 };
 
 /// The exponent bits of an f64: all ones for an infinity or NaN.
 const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
 
-/// The states in which a Real getter (fmi2GetReal, fmi3GetFloat64) may be called on an
-/// instance of `standard` and `interface`: by state, bit `standard` (0 for FMI 2.0, 1 for
-/// FMI 3.0) set where the call sequence allows that standard's getter, the other bit never
-/// (a getter of the other standard is refused): what a getter's fast path tests, fixed when
-/// the instance is made (`ffi::boundary::readable`).
-fn readable_states(standard: Standard, interface: Interface) -> [u8; InstanceState::ALL.len()] {
-    let mask = match standard {
-        Standard::Fmi2 => crate::call_sequence::Function::GetReal.allowed_mask(interface),
-        Standard::Fmi3 => crate::call_sequence_fmi3::Function::GetFloat64.allowed_mask(interface),
+/// What a fast path may do in each state, by state: bit `standard` (0 for FMI 2.0, 1 for
+/// FMI 3.0) where that standard's Real getter (fmi2GetReal, fmi3GetFloat64) may be called on
+/// an instance of `standard` and `interface`, bit `2 + standard` where its Real setter may be
+/// called and every input may be set; a standard's bits are never set on an instance of the
+/// other (its calls are refused). What the fast paths test, fixed when the instance is made
+/// (`ffi::boundary::fast_path`).
+fn fast_states(standard: Standard, interface: Interface) -> [u8; InstanceState::ALL.len()] {
+    let (get, set) = match standard {
+        Standard::Fmi2 => {
+            use crate::call_sequence::Function;
+            (Function::GetReal, Function::SetReal).map_masks(interface)
+        }
+        Standard::Fmi3 => {
+            use crate::call_sequence_fmi3::Function;
+            (Function::GetFloat64, Function::SetFloat64).map_masks(interface)
+        }
     };
-    InstanceState::ALL.map(|state| (((mask & state.bit()) != 0) as u8) << standard as u8)
+    InstanceState::ALL.map(|state| {
+        let reads = get & state.bit() != 0;
+        let writes = set & state.bit() != 0 && may_set(Causality::Input, state);
+        ((reads as u8) | (writes as u8) << 2) << standard as u8
+    })
+}
+
+/// The masks of a getter and a setter for one interface.
+trait MapMasks {
+    fn map_masks(self, interface: Interface) -> (u16, u16);
+}
+
+impl<F: ApiFunction> MapMasks for (F, F) {
+    fn map_masks(self, interface: Interface) -> (u16, u16) {
+        (
+            self.0.allowed_mask(interface),
+            self.1.allowed_mask(interface),
+        )
+    }
+}
+
+/// What a fast path does ([`fast_states`]).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub(crate) enum FastPath {
+    /// Read Real values.
+    Read = 0,
+    /// Write inputs.
+    WriteInputs = 2,
 }
 
 /// Holds a model's [`Lookup`] as a constant, evaluated when the library is compiled.
@@ -196,8 +231,8 @@ pub struct Instance<M: Model> {
     /// The model's GUID, which its serialized FMU states carry.
     guid: &'static str,
     pub state: InstanceState,
-    /// [`readable_states`] of `standard` and `interface`.
-    readable_states: [u8; InstanceState::ALL.len()],
+    /// [`fast_states`] of `standard` and `interface`.
+    fast_states: [u8; InstanceState::ALL.len()],
     pub resource_location: Option<PathBuf>,
     pub values: Values,
     /// Whether derivatives and outputs agree with the current parameters, inputs and states.
@@ -238,7 +273,7 @@ impl<M: Model> Instance<M> {
             standard: Standard::Fmi2,
             guid: crate::description::guid::<M>(),
             state: InstanceState::Instantiated,
-            readable_states: readable_states(Standard::Fmi2, Interface::CoSimulation),
+            fast_states: fast_states(Standard::Fmi2, Interface::CoSimulation),
             resource_location,
             values: Values::start(decl),
             computed_valid: false,
@@ -262,22 +297,23 @@ impl<M: Model> Instance<M> {
     /// The same instance for another interface (a new instance is a Co-Simulation slave).
     pub fn for_interface(mut self, interface: Interface) -> Instance<M> {
         self.interface = interface;
-        self.readable_states = readable_states(self.standard, interface);
+        self.fast_states = fast_states(self.standard, interface);
         self
     }
 
     /// The same instance for the functions of another standard (a new instance is FMI 2.0's).
     pub fn for_standard(mut self, standard: Standard) -> Instance<M> {
         self.standard = standard;
-        self.readable_states = readable_states(standard, self.interface);
+        self.fast_states = fast_states(standard, self.interface);
         self
     }
 
-    /// Whether a Real getter of `standard` may be called on this instance in its state
-    /// (its call-sequence check, [`readable_states`]: a load and a bit test).
+    /// Whether the fast path `what` of `standard`'s function may run on this instance in its
+    /// state (the call-sequence check of its function, [`fast_states`]: a load and a bit
+    /// test).
     #[inline(always)]
-    pub(crate) fn readable_by(&self, standard: Standard) -> bool {
-        self.readable_states[self.state as usize] & 1 << standard as u8 != 0
+    pub(crate) fn fast_path_allowed(&self, what: FastPath, standard: Standard) -> bool {
+        self.fast_states[self.state as usize] & 1 << (what as u8 + standard as u8) != 0
     }
 
     /// The same instance, carrying another GUID into its serialized FMU states (tests: a
@@ -765,6 +801,45 @@ impl<M: Model> Instance<M> {
     }
 
     /// Sets every value or none: all are checked before the first is written.
+    /// fmi2SetReal's fast path, the common case of a host's loop: inputs (in the lookup
+    /// table) whose values obey their rules, in a state in which inputs may be set (the
+    /// caller checked: [`FastPath::WriteInputs`]). The same all-or-nothing check and the same
+    /// writes as [`Instance::set_real`] (a value set to what it already is changes nothing),
+    /// with no floating-point arithmetic; `false`, with nothing written, for anything else:
+    /// `set_real` then answers.
+    #[inline(always)]
+    pub fn write_inputs(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+        let inputs = M::DECLARATION.inputs;
+        let n = self.values.inputs.len();
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let Some((Column::Input, i)) = Compiled::<M>::LOOKUP.entry(vr) else {
+                return false;
+            };
+            let accepted = i < n
+                && inputs
+                    .get(i)
+                    .is_some_and(|u| u.rule.accepts_bits(value.to_bits()));
+            if !accepted {
+                return false;
+            }
+        }
+        let mut changed = false;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let Some((_, i)) = Compiled::<M>::LOOKUP.entry(vr) else {
+                continue;
+            };
+            if let Some(slot) = self.values.inputs.get_mut(i) {
+                changed |= slot.to_bits() != value.to_bits();
+                *slot = value;
+            }
+        }
+        if changed {
+            self.computed_valid = false;
+            self.integrator.restart();
+        }
+        true
+    }
+
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         let decl = &M::DECLARATION;
         for (&vr, &value) in vrs.iter().zip(values) {

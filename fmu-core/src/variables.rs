@@ -489,7 +489,7 @@ impl<'a> Variable<'a> {
 
 /// Whether a setter may write a variable the host sets (`exact`) of `causality` in `state`:
 /// inputs in every state but the terminal ones, everything else until initialization ends.
-fn may_set(causality: Causality, state: InstanceState) -> bool {
+pub(crate) fn may_set(causality: Causality, state: InstanceState) -> bool {
     use InstanceState::*;
     match causality {
         Causality::Input => matches!(

@@ -10,7 +10,7 @@ use crate::fenv::FmuEnvironment;
 
 use crate::c_types::*;
 use crate::call_sequence::{ApiFunction, InstanceState, Standard};
-use crate::instance::{FmiError, FmiResult, Instance};
+use crate::instance::{FastPath, FmiError, FmiResult, Instance};
 use crate::logging::Category;
 use crate::marking::{Marked, Owners, Refusal};
 use crate::model::Model;
@@ -147,24 +147,28 @@ fn callable<M: Model, F: ApiFunction>(instance: &Instance<M>, function: F) -> bo
         && (function.allowed_mask(instance.interface) as u32 >> instance.state as u32) & 1 != 0
 }
 
-/// The instance behind `c` when a getter of Real values of `standard` (fmi2GetReal,
-/// fmi3GetFloat64) may be called on it: [`call`]'s checks for it (a live instance of this
-/// model, the standard it was created through, a state that allows the call) in a few
-/// instructions ([`Instance::readable_by`]), for a fast path that cannot fail, panic or
-/// compute; `None` for anything else, which the full call then refuses with its log line.
+/// The instance behind `c` when the fast path `what` of `standard`'s function (fmi2GetReal,
+/// fmi2SetReal, fmi3GetFloat64) may run on it: [`call`]'s checks for that function (a live
+/// instance of this model, the standard it was created through, a state that allows the
+/// call) in a few instructions ([`Instance::fast_path_allowed`]), for a fast path that cannot
+/// fail, panic or compute; `None` for anything else, which the full call then refuses with
+/// its log line.
 ///
 /// # Safety
 /// `c` is NULL or a pointer from an `fmi2Instantiate` / `fmi3Instantiate...`.
 #[inline(always)]
-pub(crate) unsafe fn readable<'a, M: Model>(
+pub(crate) unsafe fn fast_path<'a, M: Model>(
     c: fmi2Component,
+    what: FastPath,
     standard: Standard,
 ) -> Option<&'a mut Instance<M>> {
     if c.is_null() {
         return None;
     }
     let instance = &mut Marked::<Instance<M>>::of_owner(c, Owners::<M>::COMPONENT)?.value;
-    instance.readable_by(standard).then_some(instance)
+    instance
+        .fast_path_allowed(what, standard)
+        .then_some(instance)
 }
 
 /// The refusal of a call of another standard's function, or in a state that does not allow

@@ -1,10 +1,10 @@
 //! `fmi2Get*` and `fmi2Set*`: the host's arrays as slices, then the instance's getter or
 //! setter. The models have Real and Integer (the runtime's `solver`) variables only.
 
-use super::boundary::{call, host_slice, host_slice_mut, readable, status, MAX_VALUE_REFERENCES};
+use super::boundary::{call, fast_path, host_slice, host_slice_mut, status, MAX_VALUE_REFERENCES};
 use crate::c_types::*;
 use crate::call_sequence::{ApiFunction, Function, Standard};
-use crate::instance::{FmiError, FmiResult, Instance};
+use crate::instance::{FastPath, FmiError, FmiResult, Instance};
 use crate::model::Model;
 
 /// # Safety
@@ -57,7 +57,7 @@ pub unsafe fn get_real<M: Model>(
     // table, every value finite): a copy, and nothing that can fail or compute. Anything
     // else takes the full call, which refuses it with its log line.
     let copied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        match readable::<M>(c, Standard::Fmi2) {
+        match fast_path::<M>(c, FastPath::Read, Standard::Fmi2) {
             // At least one value (no call for none is worth a fast path).
             Some(instance)
                 if n.wrapping_sub(1) < MAX_VALUE_REFERENCES
@@ -95,7 +95,43 @@ unsafe extern "C" fn get_real_checked<M: Model>(
 
 /// # Safety
 /// FMI 2.0 pointer rules.
+#[inline(always)]
 pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *const f64,
+) -> fmi2Status {
+    // As fmi2GetReal's: the common case (inputs within their rules, in a state that allows
+    // setting them) in a few compares, anything else through the full call.
+    let written = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        match fast_path::<M>(c, FastPath::WriteInputs, Standard::Fmi2) {
+            Some(instance)
+                if n.wrapping_sub(1) < MAX_VALUE_REFERENCES
+                    && !vr.is_null()
+                    && !values.is_null() =>
+            {
+                let vrs = std::slice::from_raw_parts(vr, n);
+                let values = std::slice::from_raw_parts(values, n);
+                instance.write_inputs(vrs, values)
+            }
+            _ => false,
+        }
+    }))
+    .unwrap_or(false);
+    if written {
+        return status(Status::Ok);
+    }
+    set_real_checked::<M>(c, vr, n, values)
+}
+
+/// [`set_real`] with every check (out of line; `extern "C"`, so that the fast path jumps to
+/// it).
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+#[inline(never)]
+unsafe extern "C" fn set_real_checked<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,

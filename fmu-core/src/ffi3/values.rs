@@ -9,9 +9,9 @@ use crate::c_types::*;
 use crate::call_sequence::Standard;
 use crate::call_sequence_fmi3::Function;
 use crate::description::TIME_VALUE_REFERENCE;
-use crate::ffi::boundary::{host_slice, host_slice_mut, readable, status, MAX_VALUE_REFERENCES};
+use crate::ffi::boundary::{fast_path, host_slice, host_slice_mut, status, MAX_VALUE_REFERENCES};
 use crate::ffi::values::no_variables_of_type;
-use crate::instance::FmiError;
+use crate::instance::{FastPath, FmiError};
 use crate::model::Model;
 
 /// # Safety
@@ -27,7 +27,7 @@ pub unsafe fn get_float64<M: Model>(
     // fmi2GetReal's fast path (`crate::ffi::values::get_real`), an array's value reference
     // standing for its elements: a copy when everything is as usual, else the full call.
     let copied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        match readable::<M>(instance, Standard::Fmi3) {
+        match fast_path::<M>(instance, FastPath::Read, Standard::Fmi3) {
             Some(inst)
                 if n.wrapping_sub(1) < MAX_VALUE_REFERENCES
                     && n_values <= MAX_VALUE_REFERENCES

@@ -765,33 +765,109 @@ fn the_fmi3_getters_fast_path_reads_arrays_as_the_full_getter_does_or_declines()
     assert_eq!(two.map(f64::to_bits).to_vec(), reals(&mut plain, &[X2, X1]));
 }
 
-/// The getters' fast paths check the call sequence by a table fixed at instantiation
-/// ([`readable_states`]): it agrees with the call-sequence tables of both standards for every
-/// interface and state, and refuses the other standard's getter.
+/// The fast paths check the call sequence by a table fixed at instantiation
+/// ([`fast_states`]): it agrees with the call-sequence tables of both standards for every
+/// interface and state (the setter's also with where inputs may be set: the full setter
+/// accepts an input there), and refuses the other standard's functions.
 #[test]
-fn the_getters_state_check_is_the_call_sequence_tables() {
-    use crate::call_sequence::{allowed_mask, Function as Fmi2};
+fn the_fast_paths_state_check_is_the_call_sequence_tables() {
+    use crate::call_sequence::Function as Fmi2;
     use crate::call_sequence_fmi3::Function as Fmi3;
     for standard in [Standard::Fmi2, Standard::Fmi3] {
         for interface in [Interface::ModelExchange, Interface::CoSimulation] {
             let mut inst = instance(interface).for_standard(standard);
             for state in InstanceState::ALL {
                 inst.state = state;
-                let fmi2 = allowed_mask(interface, Fmi2::GetReal) & state.bit() != 0;
-                let fmi3 = Fmi3::GetFloat64.allowed_mask(interface) & state.bit() != 0;
-                let case = format!("{standard:?} {interface:?} {state:?}");
-                assert_eq!(
-                    inst.readable_by(Standard::Fmi2),
-                    standard == Standard::Fmi2 && fmi2,
-                    "{case}"
-                );
-                assert_eq!(
-                    inst.readable_by(Standard::Fmi3),
-                    standard == Standard::Fmi3 && fmi3,
-                    "{case}"
-                );
+                let allows = |mask: u16| mask & state.bit() != 0;
+                let writes = may_set(Causality::Input, state);
+                let expected = [
+                    (
+                        FastPath::Read,
+                        Standard::Fmi2,
+                        allows(Fmi2::GetReal.allowed_mask(interface)),
+                    ),
+                    (
+                        FastPath::Read,
+                        Standard::Fmi3,
+                        allows(Fmi3::GetFloat64.allowed_mask(interface)),
+                    ),
+                    (
+                        FastPath::WriteInputs,
+                        Standard::Fmi2,
+                        allows(Fmi2::SetReal.allowed_mask(interface)) && writes,
+                    ),
+                    (
+                        FastPath::WriteInputs,
+                        Standard::Fmi3,
+                        allows(Fmi3::SetFloat64.allowed_mask(interface)) && writes,
+                    ),
+                ];
+                for (what, of, allowed) in expected {
+                    let case =
+                        format!("{what:?} of {of:?} on {standard:?} {interface:?} {state:?}");
+                    let fast = inst.fast_path_allowed(what, of);
+                    assert_eq!(fast, of == standard && allowed, "{case}");
+                    if fast && what == FastPath::WriteInputs {
+                        inst.set_real(&[U], &[0.25]).unwrap();
+                    }
+                }
             }
         }
+    }
+}
+
+/// fmi2SetReal's fast path ([`Instance::write_inputs`]) writes what the full setter writes,
+/// and starts the integration afresh exactly when it does (a value set to what it is changes
+/// nothing), or declines with nothing written: anything but inputs, a value against its
+/// rule, one bad value among good ones (all or nothing).
+#[test]
+fn the_setters_fast_path_writes_what_the_full_setter_writes_or_declines() {
+    let mut fast = initialized(Interface::CoSimulation);
+    let mut full = initialized(Interface::CoSimulation);
+    for k in 0..7 {
+        // Inputs that change, then stay (k = 3, 4), then change again, and the same value
+        // after another one in one call (k = 6: it changed, and changed back).
+        let (vrs, values): (&[u32], &[f64]) = match k {
+            0..=5 => (&[U], &[[0.1, -0.3, 2.0, 2.0, 2.0, 0.0][k]]),
+            _ => (&[U, U], &[1.0, 0.0]),
+        };
+        assert!(fast.write_inputs(vrs, values));
+        full.set_real(vrs, values).unwrap();
+        assert_eq!(fast.computed_valid, full.computed_valid, "step {k}");
+        assert_eq!(fast.computed_valid, k == 3 || k == 4, "step {k}");
+        assert_eq!(fast.integrator.lands(), full.integrator.lands(), "step {k}");
+        assert_eq!(
+            reals(&mut fast, &[U, X1, X2, Y1]),
+            reals(&mut full, &[U, X1, X2, Y1])
+        );
+        fast.do_step(fast.time, 1e-3).unwrap();
+        full.do_step(full.time, 1e-3).unwrap();
+        assert_eq!(
+            reals(&mut fast, &[X1, X2, Y1]),
+            reals(&mut full, &[X1, X2, Y1]),
+            "step {k}"
+        );
+    }
+    let before = reals(&mut fast, &[0, 1, U, X1]);
+    for (vrs, values, why) in [
+        (&[0][..], &[3.0][..], "a parameter"),
+        (&[X1], &[0.1], "a state"),
+        (&[U, 0], &[0.5, 3.0], "an input and a parameter"),
+        (&[U], &[f64::NAN], "not finite"),
+        (&[U, U], &[0.5, f64::INFINITY], "one value not finite"),
+        (&[999], &[0.0], "no variable"),
+        (
+            &[crate::solver::settings::FIXED_STEP_VALUE_REFERENCE],
+            &[0.01],
+            "the runtime's parameter",
+        ),
+    ] {
+        assert!(!fast.write_inputs(vrs, values), "{why}");
+        assert_eq!(
+            reals(&mut fast, &[0, 1, U, X1]),
+            before,
+            "{why}: nothing written"
+        );
     }
 }
 
