@@ -171,6 +171,45 @@ pub(crate) unsafe fn fast_path<'a, M: Model>(
         .then_some(instance)
 }
 
+/// A call with a fast path: `fast` on the instance behind `c` when the fast path `what` of
+/// `standard`'s function may run on it ([`fast_path`]) and `arrays` (the host's arrays are
+/// there, for at least one value: [`host_arrays`]); when it returns `true`, the call's
+/// answer is OK. Anything else takes `full`, the call with every check, which refuses it
+/// with its log line (an `extern "C"` function, which cannot unwind, so that the fast path
+/// jumps to it: no frame of its own). Inside `catch_unwind` as every call (free here: the
+/// fast paths cannot panic).
+///
+/// # Safety
+/// `c` is NULL or a pointer from an `fmi2Instantiate` / `fmi3Instantiate...`; `fast` reads
+/// the host's arrays only when `arrays` holds.
+#[inline(always)]
+pub(crate) unsafe fn fast_or_full<M: Model>(
+    c: fmi2Component,
+    (what, standard): (FastPath, Standard),
+    arrays: bool,
+    fast: impl FnOnce(&mut Instance<M>) -> bool,
+    full: impl FnOnce() -> fmi2Status,
+) -> fmi2Status {
+    let done = catch_unwind(AssertUnwindSafe(|| {
+        match fast_path::<M>(c, what, standard) {
+            Some(instance) if arrays => fast(instance),
+            _ => false,
+        }
+    }))
+    .unwrap_or(false);
+    if done {
+        return status(Status::Ok);
+    }
+    full()
+}
+
+/// Whether a fast path may take the host's arrays `a` and `b` of `n` elements: at least
+/// one, not absurdly many, neither NULL (the full call refuses or answers anything else).
+#[inline(always)]
+pub(crate) fn host_arrays<A, B>(n: usize, a: *const A, b: *const B) -> bool {
+    n.wrapping_sub(1) < MAX_VALUE_REFERENCES && !a.is_null() && !b.is_null()
+}
+
 /// The refusal of a call of another standard's function, or in a state that does not allow
 /// it (out of line: the calls that pass stay short).
 #[cold]

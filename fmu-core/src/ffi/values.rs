@@ -1,7 +1,7 @@
 //! `fmi2Get*` and `fmi2Set*`: the host's arrays as slices, then the instance's getter or
 //! setter. The models have Real and Integer (the runtime's `solver`) variables only.
 
-use super::boundary::{call, fast_path, host_slice, host_slice_mut, status, MAX_VALUE_REFERENCES};
+use super::boundary::{call, fast_or_full, host_arrays, host_slice, host_slice_mut};
 use crate::c_types::*;
 use crate::call_sequence::{ApiFunction, Function, Standard};
 use crate::instance::{FastPath, FmiError, FmiResult, Instance};
@@ -56,26 +56,16 @@ pub unsafe fn get_real<M: Model>(
     // the host's arrays there, values up to date, every value reference in the lookup
     // table, every value finite): a copy, and nothing that can fail or compute. Anything
     // else takes the full call, which refuses it with its log line.
-    let copied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        match fast_path::<M>(c, FastPath::Read, Standard::Fmi2) {
-            // At least one value (no call for none is worth a fast path).
-            Some(instance)
-                if n.wrapping_sub(1) < MAX_VALUE_REFERENCES
-                    && !vr.is_null()
-                    && !values.is_null() =>
-            {
-                let vrs = std::slice::from_raw_parts(vr, n);
-                let out = std::slice::from_raw_parts_mut(values, n);
-                instance.read_reals(vrs, out)
-            }
-            _ => false,
-        }
-    }))
-    .unwrap_or(false);
-    if copied {
-        return status(Status::Ok);
-    }
-    get_real_checked::<M>(c, vr, n, values)
+    fast_or_full::<M>(
+        c,
+        (FastPath::Read, Standard::Fmi2),
+        host_arrays(n, vr, values),
+        |instance| {
+            let vrs = std::slice::from_raw_parts(vr, n);
+            instance.read_reals(vrs, std::slice::from_raw_parts_mut(values, n))
+        },
+        || get_real_checked::<M>(c, vr, n, values),
+    )
 }
 
 /// [`get_real`] with every check (out of line; `extern "C"`, so that it cannot unwind and
@@ -104,25 +94,16 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     // As fmi2GetReal's: the common case (inputs within their rules, in a state that allows
     // setting them) in a few compares, anything else through the full call.
-    let written = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        match fast_path::<M>(c, FastPath::WriteInputs, Standard::Fmi2) {
-            Some(instance)
-                if n.wrapping_sub(1) < MAX_VALUE_REFERENCES
-                    && !vr.is_null()
-                    && !values.is_null() =>
-            {
-                let vrs = std::slice::from_raw_parts(vr, n);
-                let values = std::slice::from_raw_parts(values, n);
-                instance.write_inputs(vrs, values)
-            }
-            _ => false,
-        }
-    }))
-    .unwrap_or(false);
-    if written {
-        return status(Status::Ok);
-    }
-    set_real_checked::<M>(c, vr, n, values)
+    fast_or_full::<M>(
+        c,
+        (FastPath::WriteInputs, Standard::Fmi2),
+        host_arrays(n, vr, values),
+        |instance| {
+            let vrs = std::slice::from_raw_parts(vr, n);
+            instance.write_inputs(vrs, std::slice::from_raw_parts(values, n))
+        },
+        || set_real_checked::<M>(c, vr, n, values),
+    )
 }
 
 /// [`set_real`] with every check (out of line; `extern "C"`, so that the fast path jumps to

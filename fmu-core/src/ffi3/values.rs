@@ -9,7 +9,9 @@ use crate::c_types::*;
 use crate::call_sequence::Standard;
 use crate::call_sequence_fmi3::Function;
 use crate::description::TIME_VALUE_REFERENCE;
-use crate::ffi::boundary::{fast_path, host_slice, host_slice_mut, status, MAX_VALUE_REFERENCES};
+use crate::ffi::boundary::{
+    fast_or_full, host_arrays, host_slice, host_slice_mut, MAX_VALUE_REFERENCES,
+};
 use crate::ffi::values::no_variables_of_type;
 use crate::instance::{FastPath, FmiError};
 use crate::model::Model;
@@ -26,26 +28,17 @@ pub unsafe fn get_float64<M: Model>(
 ) -> fmi3Status {
     // fmi2GetReal's fast path (`crate::ffi::values::get_real`), an array's value reference
     // standing for its elements: a copy when everything is as usual, else the full call.
-    let copied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        match fast_path::<M>(instance, FastPath::Read, Standard::Fmi3) {
-            Some(inst)
-                if n.wrapping_sub(1) < MAX_VALUE_REFERENCES
-                    && n_values <= MAX_VALUE_REFERENCES
-                    && !vr.is_null()
-                    && !values.is_null() =>
-            {
-                let vrs = std::slice::from_raw_parts(vr, n);
-                let out = std::slice::from_raw_parts_mut(values, n_values);
-                inst.read_elements(vrs, out)
-            }
-            _ => false,
-        }
-    }))
-    .unwrap_or(false);
-    if copied {
-        return status(Status::Ok);
-    }
-    get_float64_checked::<M>(instance, vr, n, values, n_values)
+    let arrays = host_arrays(n, vr, values) && n_values <= MAX_VALUE_REFERENCES;
+    fast_or_full::<M>(
+        instance,
+        (FastPath::Read, Standard::Fmi3),
+        arrays,
+        |inst| {
+            let vrs = std::slice::from_raw_parts(vr, n);
+            inst.read_elements(vrs, std::slice::from_raw_parts_mut(values, n_values))
+        },
+        || get_float64_checked::<M>(instance, vr, n, values, n_values),
+    )
 }
 
 /// [`get_float64`] with every check (out of line; `extern "C"`, so that it cannot unwind
