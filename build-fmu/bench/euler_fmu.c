@@ -1,11 +1,13 @@
 /*
  * The floor of a host's overhead, for `cargo xtask bench` only (never shipped): a minimal FMI
  * 2.0 Co-Simulation FMU in C whose fmi2DoStep is one forward-Euler step of a 2-state ODE (a
- * damped oscillator driven by its input):
+ * damped oscillator driven by the sum of its inputs):
  *
- *     x' = v,   v' = -k x - d v + u        (k = 4, d = 0.5)
+ *     x' = v,   v' = -k x - d v + u1 + ... + uN        (k = 4, d = 0.5, N = INPUTS)
  *
- * Value references: 0 x (output), 1 v (output), 2 u (input). It exports every function of
+ * Value references: 0 x (output), 1 v (output), 2 .. N + 1 the inputs u1 .. uN. It has as
+ * many inputs as the plant with the most (QuadrotorController, 22), so that a host can set
+ * on it as many values per call as on the FMU it is compared with. It exports every function of
  * the FMI 2.0 headers (fmpy binds them all), keeps its FMU states as copies of its struct,
  * and logs its right-hand-side evaluations at fmi2Terminate under logEvents in the words
  * this runtime uses ("N right-hand-side evaluations"), so the native host reads both the
@@ -18,19 +20,20 @@
 #include "fmi2Functions.h"
 
 #define GUID "{6b1c3b0e-0b6f-4d3c-9d8e-bench0euler}"
+/* The number of inputs; build-fmu/src/bench_native.rs declares as many (EULER_INPUTS). */
+#define INPUTS 24
 
 typedef struct {
-    double x, v, u, time;
+    double x, v, u[INPUTS], time;
     long evaluations;
+} State;
+
+typedef struct {
+    State s;
     int log_events;
     fmi2CallbackLogger logger;
     fmi2ComponentEnvironment environment;
 } Instance;
-
-typedef struct {
-    double x, v, u, time;
-    long evaluations;
-} State;
 
 static Instance *instance_of(fmi2Component c) { return (Instance *)c; }
 
@@ -58,7 +61,7 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
     inst->logger = functions->logger;
     inst->environment = functions->componentEnvironment;
     inst->log_events = logging;
-    inst->x = 1.0;
+    inst->s.x = 1.0;
     return inst;
 }
 
@@ -70,7 +73,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolerance_defined, f
     (void)tolerance;
     (void)stop_defined;
     (void)stop;
-    instance_of(c)->time = start;
+    instance_of(c)->s.time = start;
     return fmi2OK;
 }
 
@@ -81,15 +84,14 @@ fmi2Status fmi2Terminate(fmi2Component c) {
     Instance *inst = instance_of(c);
     if (inst->log_events)
         inst->logger(inst->environment, "euler", fmi2OK, "logEvents", "terminated: %ld right-hand-side evaluations",
-                     inst->evaluations);
+                     inst->s.evaluations);
     return fmi2OK;
 }
 
 fmi2Status fmi2Reset(fmi2Component c) {
     Instance *inst = instance_of(c);
-    inst->x = 1.0;
-    inst->v = inst->u = inst->time = 0.0;
-    inst->evaluations = 0;
+    memset(&inst->s, 0, sizeof inst->s);
+    inst->s.x = 1.0;
     return fmi2OK;
 }
 
@@ -97,10 +99,11 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
     Instance *inst = instance_of(c);
     for (size_t i = 0; i < n; i++) {
         switch (vr[i]) {
-        case 0: value[i] = inst->x; break;
-        case 1: value[i] = inst->v; break;
-        case 2: value[i] = inst->u; break;
-        default: return fmi2Error;
+        case 0: value[i] = inst->s.x; break;
+        case 1: value[i] = inst->s.v; break;
+        default:
+            if (vr[i] - 2 >= INPUTS) return fmi2Error;
+            value[i] = inst->s.u[vr[i] - 2];
         }
     }
     return fmi2OK;
@@ -109,8 +112,8 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real value[]) {
     Instance *inst = instance_of(c);
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] != 2) return fmi2Error;
-        inst->u = value[i];
+        if (vr[i] - 2 >= INPUTS) return fmi2Error;
+        inst->s.u[vr[i] - 2] = value[i];
     }
     return fmi2OK;
 }
@@ -145,16 +148,14 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
     Instance *inst = instance_of(c);
     if (!*state && !(*state = malloc(sizeof(State)))) return fmi2Error;
-    State *s = *state;
-    s->x = inst->x, s->v = inst->v, s->u = inst->u, s->time = inst->time, s->evaluations = inst->evaluations;
+    memcpy(*state, &inst->s, sizeof(State));
     return fmi2OK;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
     Instance *inst = instance_of(c);
-    const State *s = state;
-    if (!s) return fmi2Error;
-    inst->x = s->x, inst->v = s->v, inst->u = s->u, inst->time = s->time, inst->evaluations = s->evaluations;
+    if (!state) return fmi2Error;
+    memcpy(&inst->s, state, sizeof(State));
     return fmi2OK;
 }
 
@@ -228,13 +229,15 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real point, fmi2Real h, fmi2Boolean no_set_prior) {
     (void)no_set_prior;
-    Instance *inst = instance_of(c);
+    State *s = &instance_of(c)->s;
     const double k = 4.0, d = 0.5;
-    double dx = inst->v, dv = -k * inst->x - d * inst->v + inst->u;
-    inst->x += h * dx;
-    inst->v += h * dv;
-    inst->time = point + h;
-    inst->evaluations++;
+    double u = 0.0;
+    for (int i = 0; i < INPUTS; i++) u += s->u[i];
+    double dx = s->v, dv = -k * s->x - d * s->v + u;
+    s->x += h * dx;
+    s->v += h * dv;
+    s->time = point + h;
+    s->evaluations++;
     return fmi2OK;
 }
 
@@ -245,7 +248,7 @@ fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *va
 }
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
     (void)s;
-    *value = instance_of(c)->time;
+    *value = instance_of(c)->s.time;
     return fmi2OK;
 }
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {

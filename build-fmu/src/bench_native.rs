@@ -5,7 +5,8 @@
 //! model's released library and on the fixture, and prints two Markdown tables: stepping
 //! (ns per fmi2DoStep, evaluations per step, the runtime's overhead beyond its right-hand-side
 //! evaluations) and the lifecycle calls (FMU state get + set, fmi2GetReal/fmi2SetReal per
-//! value, fmi2Instantiate + fmi2FreeInstance, resident memory of the first and of each further
+//! value against the fixture getting and setting as many values per call, run next to each
+//! model, fmi2Instantiate + fmi2FreeInstance, resident memory of the first and of each further
 //! instance, `.so` size). Goals (issue 11 item 4, issue 10 item 4): state get + set at most
 //! 100 ns, fmi2GetReal at most 2x the fixture per value, instantiate + free under 2 us, the
 //! first instance under 64 KiB, each further one at most 4 KiB. A benchmark: it asserts
@@ -23,25 +24,51 @@ use crate::workspace::{target_dir, workspace_root};
 pub const EULER_IDENTIFIER: &str = "BenchEuler";
 pub const EULER_GUID: &str = "{6b1c3b0e-0b6f-4d3c-9d8e-bench0euler}";
 
+/// How many inputs the fixture has (`INPUTS` in `euler_fmu.c`): as many as the plant with
+/// the most, so that a host sets on it as many values per call as on the FMU it is compared
+/// with.
+pub const EULER_INPUTS: usize = 24;
+
+/// The fixture's value references: x and v (outputs), then the inputs u1 .. uN.
+const EULER_FIRST_INPUT: usize = 2;
+
 /// The fixture's modelDescription.xml (a bench fixture, written here rather than by
 /// fmu-describe: it is not one of this runtime's models).
 fn euler_model_description() -> String {
+    let inputs: String = (1..=EULER_INPUTS)
+        .map(|k| {
+            format!(
+                "    <ScalarVariable name=\"u{k}\" valueReference=\"{}\" causality=\"input\" variability=\"continuous\"><Real start=\"0\"/></ScalarVariable>\n",
+                EULER_FIRST_INPUT + k - 1
+            )
+        })
+        .collect();
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="{EULER_IDENTIFIER}" guid="{EULER_GUID}"
-  description="Benchmark fixture: one forward-Euler step of x' = v, v' = -4 x - 0.5 v + u per fmi2DoStep"
+  description="Benchmark fixture: one forward-Euler step of x' = v, v' = -4 x - 0.5 v + u1 + ... + u{EULER_INPUTS} per fmi2DoStep"
   variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="{EULER_IDENTIFIER}" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <ModelVariables>
     <ScalarVariable name="x" valueReference="0" causality="output" variability="continuous" initial="exact"><Real start="1"/></ScalarVariable>
     <ScalarVariable name="v" valueReference="1" causality="output" variability="continuous" initial="exact"><Real start="0"/></ScalarVariable>
-    <ScalarVariable name="u" valueReference="2" causality="input" variability="continuous"><Real start="0"/></ScalarVariable>
-  </ModelVariables>
+{inputs}  </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="1"/><Unknown index="2"/></Outputs>
   </ModelStructure>
 </fmiModelDescription>
 "#
+    )
+}
+
+/// The fixture's value references for a host that gets `outputs` and sets `inputs` values
+/// per call, as it does on a plant: outputs x, v, then the inputs' values, round again when
+/// more are asked for (a value reference may repeat in one call); inputs u1 .. u`inputs`.
+fn euler_value_references(outputs: usize, inputs: usize) -> (String, String) {
+    let readable = EULER_FIRST_INPUT + EULER_INPUTS;
+    (
+        value_references((0..outputs).map(|k| (k % readable) as u32)),
+        value_references((0..inputs.min(EULER_INPUTS)).map(|k| (EULER_FIRST_INPUT + k) as u32)),
     )
 }
 
@@ -95,6 +122,33 @@ impl Figures {
         match self.get(key) {
             v if v.is_finite() && v >= 0.0 => format!("{v:.decimals$}"),
             _ => "-".to_string(),
+        }
+    }
+}
+
+/// One line of the tables: an FMU's figures, the fixture's with as many values per call
+/// (`None` for the fixture itself), how many values a call gets and sets, the library's
+/// size and the bare evaluation of its equations.
+struct Row {
+    name: &'static str,
+    figures: Figures,
+    floor: Option<Figures>,
+    counts: (usize, usize),
+    size: Option<u64>,
+    bare: Option<f64>,
+}
+
+impl Row {
+    /// `key` as a ratio to the fixture's with as many values, with the fixture's figure.
+    fn against_floor(&self, key: &str) -> String {
+        let Some(floor) = &self.floor else {
+            return "1.0x".to_string();
+        };
+        let (ours, theirs) = (self.figures.get(key), floor.get(key));
+        if ours > 0.0 && theirs > 0.0 {
+            format!("{:.1}x ({theirs:.1})", ours / theirs)
+        } else {
+            "-".to_string()
         }
     }
 }
@@ -188,43 +242,63 @@ pub fn run(
         let library = shipped_library(fmu_dir, model.name())?;
         let (_, guid) = (model.model_description)();
         let variables: Vec<Variable> = Variable::all(&model.declaration).collect();
-        let outputs = value_references(
-            variables
-                .iter()
-                .filter(|v| v.is_real() && v.causality == Causality::Output)
-                .map(|v| v.value_reference),
-        );
-        let inputs = value_references(
-            variables
-                .iter()
-                .filter(|v| v.causality == Causality::Input)
-                .map(|v| v.value_reference),
-        );
-        let figures = run_host(&host, &library, &guid, &outputs, &inputs)?;
+        let outputs: Vec<u32> = variables
+            .iter()
+            .filter(|v| v.is_real() && v.causality == Causality::Output)
+            .map(|v| v.value_reference)
+            .collect();
+        let inputs: Vec<u32> = variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| v.value_reference)
+            .collect();
+        // The fixture getting and setting as many values per call, run next to the plant.
+        let (fixture_outputs, fixture_inputs) = euler_value_references(outputs.len(), inputs.len());
+        let floor = run_host(
+            &host,
+            &fixture_library,
+            EULER_GUID,
+            &fixture_outputs,
+            &fixture_inputs,
+        )?;
+        let figures = run_host(
+            &host,
+            &library,
+            &guid,
+            &value_references(outputs.iter().copied()),
+            &value_references(inputs.iter().copied()),
+        )?;
         let size = std::fs::metadata(&library)
             .map_err(|e| format!("{}: {e}", library.display()))?
             .len();
-        rows.push((
-            model.name(),
+        rows.push(Row {
+            name: model.name(),
             figures,
-            Some(size),
-            bare.get(model.name()).copied(),
-        ));
+            floor: Some(floor),
+            counts: (outputs.len(), inputs.len()),
+            size: Some(size),
+            bare: bare.get(model.name()).copied(),
+        });
     }
-    let fixture_size = std::fs::metadata(&fixture_library).map(|m| m.len()).ok();
-    let fixture_name = "C fixture (forward Euler)";
+    let fixture_row = Row {
+        name: "C fixture (forward Euler)",
+        figures: fixture,
+        floor: None,
+        counts: (2, 1),
+        size: std::fs::metadata(&fixture_library).map(|m| m.len()).ok(),
+        bare: None,
+    };
     let mut stepping = String::from(
         "| FMU | fmi2DoStep(1 ms) [ns] | RHS evaluations per step | bare RHS evaluation [ns] | runtime's share beyond the evaluations | with fmi2SetReal of every input [ns] | evaluations per step then |\n\
          |---|---:|---:|---:|---:|---:|---:|\n",
     );
     let mut lifecycle = String::from(
-        "| FMU | fmi2GetFMUstate + fmi2SetFMUstate [ns] | fmi2GetReal per value [ns] | vs the C fixture | fmi2SetReal per value [ns] | fmi2Instantiate + fmi2FreeInstance [ns] (wall) | first instance [KiB] (heap) | each further instance [B] (heap) | .so [KiB] |\n\
-         |---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| FMU | fmi2GetFMUstate + fmi2SetFMUstate [ns] | values got / set per call | fmi2GetReal per value [ns] | vs the C fixture (its ns) | fmi2SetReal per value [ns] | vs the C fixture (its ns) | fmi2Instantiate + fmi2FreeInstance [ns] (wall) | first instance [KiB] (heap) | each further instance [B] (heap) | .so [KiB] |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
-    let all = std::iter::once((fixture_name, &fixture, fixture_size, None))
-        .chain(rows.iter().map(|(n, f, s, b)| (*n, f, *s, *b)));
-    for (name, f, size, bare) in all {
-        let overhead = match bare {
+    for row in std::iter::once(&fixture_row).chain(&rows) {
+        let (name, f) = (row.name, &row.figures);
+        let overhead = match row.bare {
             Some(bare) if f.get("do_step_ns") > 0.0 => format!(
                 "{:.0} %",
                 100.0 * (f.get("do_step_ns") - f.get("evaluations_per_step") * bare)
@@ -236,23 +310,26 @@ pub fn run(
             "| {name} | {} | {} | {} | {overhead} | {} | {} |\n",
             f.show("do_step_ns", 0),
             f.show("evaluations_per_step", 2),
-            bare.map_or("-".to_string(), |b| format!("{b:.1}")),
+            row.bare.map_or("-".to_string(), |b| format!("{b:.1}")),
             f.show("do_step_set_ns", 0),
             f.show("evaluations_per_step_set", 2),
         );
-        let get_ratio = f.get("get_real_ns") / fixture.get("get_real_ns");
         lifecycle += &format!(
-            "| {name} | {} | {} | {get_ratio:.1}x | {} | {} ({}) | {} ({}) | {} ({}) | {} |\n",
+            "| {name} | {} | {} / {} | {} | {} | {} | {} | {} ({}) | {} ({}) | {} ({}) | {} |\n",
             f.show("state_ns", 0),
+            row.counts.0,
+            row.counts.1,
             f.show("get_real_ns", 1),
+            row.against_floor("get_real_ns"),
             f.show("set_real_ns", 1),
+            row.against_floor("set_real_ns"),
             f.show("instantiate_ns", 0),
             f.show("instantiate_wall_ns", 0),
             f.show("first_rss_kib", 0),
             f.show("first_anonymous_kib", 0),
             f.show("instance_bytes", 0),
             f.show("instance_anonymous_bytes", 0),
-            size.map_or("-".to_string(), |s| (s / 1024).to_string()),
+            row.size.map_or("-".to_string(), |s| (s / 1024).to_string()),
         );
     }
     Ok(Tables {

@@ -5,7 +5,10 @@ nothing.
 
 Each run is fmpy's ``FMU2Slave``: instantiate, initialize, 100 000 x doStep(1 ms), terminate,
 free; in three variants: doStep alone, doStep then fmi2GetReal of every output, and fmi2SetReal
-of every input (alternating between the start values and 1e-3 more) then doStep. The runs
+of every input (alternating between the start values and 1e-3 more) then doStep. The fixture
+gets and sets as many values per call as the plant it is compared with (fmpy's conversion
+of the host's lists costs per value: that is the host's part, not the FMU's): its outputs x
+and v and then its inputs' values, round again for more; its inputs u1, u2, ... The runs
 alternate, the fixture next to each plant in every round, so that the machine's load hits
 both; a ratio is the median over the rounds of plant / fixture within a round, a time the
 median of the rounds (wall time, ``time.perf_counter``).
@@ -15,6 +18,7 @@ median of the rounds (wall time, ``time.perf_counter``).
 
 from __future__ import annotations
 
+import copy
 import os
 import statistics
 import sys
@@ -39,6 +43,7 @@ class Fmu:
         from fmpy import read_model_description
 
         self.label = label
+        self.name = label
         self.directory = directory
         description = read_model_description(str(directory / "modelDescription.xml"))
         self.guid = description.guid
@@ -48,6 +53,22 @@ class Fmu:
         inputs = [v for v in real if v.causality == "input"]
         self.inputs = [v.valueReference for v in inputs]
         self.input_values = ([float(v.start or 0.0) for v in inputs], [float(v.start or 0.0) + 1e-3 for v in inputs])
+
+    def counts(self) -> str:
+        return f"{len(self.outputs)} / {len(self.inputs)}"
+
+    def as_many_as(self, plant: "Fmu") -> "Fmu":
+        """The fixture getting and setting as many values per call as `plant`: its outputs
+        and then its inputs' values (round again for more), its first inputs."""
+        if len(plant.inputs) > len(self.inputs):
+            raise ValueError(f"{plant.label} sets {len(plant.inputs)} inputs, the fixture has {len(self.inputs)}")
+        view = copy.copy(self)
+        view.label = f"{self.label}, {plant.counts()}"  # the key of its figures
+        readable = self.outputs + self.inputs
+        view.outputs = [readable[k % len(readable)] for k in range(len(plant.outputs))]
+        view.inputs = self.inputs[: len(plant.inputs)]
+        view.input_values = tuple(values[: len(plant.inputs)] for values in self.input_values)
+        return view
 
 
 def run(fmu: Fmu, variant: str) -> float:
@@ -87,15 +108,17 @@ def run(fmu: Fmu, variant: str) -> float:
 
 
 def measure(fixture: Fmu, plants: list[Fmu], rounds: int = ROUNDS) -> dict:
-    """{(label, variant): (median ns per step, median ratio to the fixture)}."""
+    """{(label, variant): (median ns per step, median ratio to the fixture)}, the fixture
+    with as many values per call as each plant."""
     times: dict = {}
     ratios: dict = {}
     for _ in range(rounds):
         for variant in VARIANTS:
             for plant in plants:
-                floor = run(fixture, variant)
+                floor_fmu = fixture.as_many_as(plant)
+                floor = run(floor_fmu, variant)
                 ns = run(plant, variant)
-                times.setdefault((fixture.label, variant), []).append(floor)
+                times.setdefault((floor_fmu.label, variant), []).append(floor)
                 times.setdefault((plant.label, variant), []).append(ns)
                 ratios.setdefault((plant.label, variant), []).append(ns / floor)
     return {
@@ -105,14 +128,14 @@ def measure(fixture: Fmu, plants: list[Fmu], rounds: int = ROUNDS) -> dict:
 
 
 def table(fixture: Fmu, plants: list[Fmu], figures: dict) -> str:
-    header = "| FMU | " + " | ".join(f"{v} [ns] | vs C" for v in VARIANTS) + " |"
-    lines = [header, "|---|" + "---:|---:|" * len(VARIANTS)]
-    for fmu in [fixture, *plants]:
+    header = "| FMU | values got / set per step | " + " | ".join(f"{v} [ns] | vs C" for v in VARIANTS) + " |"
+    lines = [header, "|---|---:|" + "---:|---:|" * len(VARIANTS)]
+    for fmu in [row for plant in plants for row in (fixture.as_many_as(plant), plant)]:
         cells = []
         for variant in VARIANTS:
             ns, ratio = figures[(fmu.label, variant)]
             cells.append(f"{ns:.0f} | {ratio:.2f}x")
-        lines.append(f"| {fmu.label} | " + " | ".join(cells) + " |")
+        lines.append(f"| {fmu.name} | {fmu.counts()} | " + " | ".join(cells) + " |")
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     return (
         "\n".join(lines)
