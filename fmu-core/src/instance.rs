@@ -595,6 +595,14 @@ impl<M: Model> Instance<M> {
         if !self.values_current() {
             return false;
         }
+        // One value (a controller's output) without the loop's counter and constants.
+        if let ([vr], [value]) = (vrs, &mut *out) {
+            let Some(read) = self.read_real(*vr) else {
+                return false;
+            };
+            *value = read;
+            return true;
+        }
         for (&vr, value) in vrs.iter().zip(out.iter_mut()) {
             let Some(read) = self.read_real(vr) else {
                 return false;
@@ -654,7 +662,8 @@ impl<M: Model> Instance<M> {
     /// then).
     #[inline(always)]
     fn values_current(&self) -> bool {
-        self.computed_valid && self.derivatives_valid
+        // Both flags as one word (one compare where the compiler places them side by side).
+        u16::from_le_bytes([self.computed_valid as u8, self.derivatives_valid as u8]) == 0x0101
     }
 
     /// The value of the model variable `vr` when it is in the lookup table and finite (the
