@@ -295,3 +295,19 @@ pub fn run(
         lifecycle,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::runtime_share;
+
+    #[test]
+    fn the_runtime_share_is_the_step_beyond_its_evaluations() {
+        // 100 ns with 3 evaluations of 20 ns: 40 ns of the runtime's own.
+        assert_eq!(runtime_share(100.0, 3.0, Some(20.0)), "40 %");
+        assert_eq!(runtime_share(100.0, 0.0, Some(20.0)), "100 %");
+        // Nothing to compare with: no bare cost (a model without states), no step measured.
+        assert_eq!(runtime_share(100.0, 3.0, None), "-");
+        assert_eq!(runtime_share(-1.0, 3.0, Some(20.0)), "-");
+        assert_eq!(runtime_share(f64::NAN, 3.0, Some(20.0)), "-");
+    }
+}

@@ -5,6 +5,7 @@
 //! `θ = (s - from) / (to - from)`, and DOP853's polynomial of degree 7 in nested powers of
 //! `θ` and `1 - θ`.
 
+use super::StateCount;
 use crate::fmu_state::Fields;
 
 /// The form of the polynomial the held step keeps.
@@ -68,34 +69,41 @@ impl Held {
         &mut self.rows[i * self.n..(i + 1) * self.n]
     }
 
-    /// The state at `s` into `out`.
-    pub fn evaluate(&self, s: f64, out: &mut [f64]) {
-        let n = self.n;
+    /// The state at `s` into `out`; `S` counts the states (index loops of a known length).
+    #[inline]
+    #[allow(clippy::needless_range_loop)]
+    pub fn evaluate<S: StateCount>(&self, s: f64, out: &mut [f64]) {
+        let n = S::of(self.n);
+        let out = &mut out[..n];
         let theta = (s - self.from) / (self.to - self.from);
-        let row = |i: usize| &self.rows[i * n..(i + 1) * n];
+        let rows = &self.rows[..MAX_ROWS * n];
+        let row = |i: usize| &rows[i * n..(i + 1) * n];
         match self.form {
             Form::None => {}
             Form::Powers { rows } => {
                 out.copy_from_slice(row(rows));
-                for i in (1..rows).rev() {
-                    for (o, q) in out.iter_mut().zip(row(i)) {
-                        *o = q + theta * *o;
+                for r in (1..rows).rev() {
+                    let q = row(r);
+                    for i in 0..n {
+                        out[i] = q[i] + theta * out[i];
                     }
                 }
             }
             Form::Alternating => {
                 out.copy_from_slice(row(7));
-                for i in (1..7).rev() {
-                    // The factor of row i + 1: θ for odd rows, 1 - θ for even ones.
-                    let factor = if i % 2 == 0 { theta } else { 1.0 - theta };
-                    for (o, f) in out.iter_mut().zip(row(i)) {
-                        *o = f + factor * *o;
+                for r in (1..7).rev() {
+                    // The factor of row r + 1: θ for odd rows, 1 - θ for even ones.
+                    let factor = if r % 2 == 0 { theta } else { 1.0 - theta };
+                    let f = row(r);
+                    for i in 0..n {
+                        out[i] = f[i] + factor * out[i];
                     }
                 }
             }
         }
-        for (o, y0) in out.iter_mut().zip(row(0)) {
-            *o = y0 + theta * *o;
+        let y0 = row(0);
+        for i in 0..n {
+            out[i] = y0[i] + theta * out[i];
         }
     }
 
@@ -124,6 +132,7 @@ impl Held {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solver::AnyCount;
 
     #[test]
     fn the_forms_evaluate_their_polynomials_and_the_hermite_one_its_end_points() {
@@ -133,13 +142,13 @@ mod tests {
         held.form = Form::Powers { rows: 2 };
         held.rows[..3].copy_from_slice(&[1.0, 2.0, 3.0]);
         let mut out = [0.0];
-        held.evaluate(2.0, &mut out);
+        held.evaluate::<AnyCount>(2.0, &mut out);
         // θ = 0.5: 1 + 0.5 (2 + 0.5 * 3).
         assert_eq!(out, [2.75]);
         held.form = Form::Alternating;
         held.rows
             .copy_from_slice(&[1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
-        held.evaluate(2.0, &mut out);
+        held.evaluate::<AnyCount>(2.0, &mut out);
         // 1 + θ (1 + (1-θ) θ (1-θ) θ (1-θ) θ) at θ = 0.5.
         assert_eq!(out, [1.0 + 0.5 * (1.0 + 0.5f64.powi(6))]);
         // y = t^3 on [0, 2]: the Hermite cubic is exact.
@@ -147,7 +156,7 @@ mod tests {
         held.to = 2.0;
         held.hermite(&[0.0], &[0.0], &[8.0], &[12.0], 2.0);
         for s in [0.0, 0.5, 1.3, 2.0] {
-            held.evaluate(s, &mut out);
+            held.evaluate::<AnyCount>(s, &mut out);
             assert!((out[0] - s * s * s).abs() < 1e-14, "{s}: {out:?}");
         }
         assert!(held.covers(2.0) && !held.covers(2.1));

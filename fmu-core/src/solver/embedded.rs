@@ -130,7 +130,7 @@ impl Tableau {
             8 => error.sqrt().sqrt().sqrt(),
             _ => error.powf(1.0 / order as f64),
         };
-        (SAFETY / root).min(MAX_FACTOR)
+        smaller(SAFETY / root, MAX_FACTOR)
     }
 
     /// Whether the error estimate takes the derivative at the end of the step (first same
@@ -282,18 +282,19 @@ impl EmbeddedRk {
                     let next_proposal = step * factor;
                     for &other in pairs {
                         let stale = &mut carried.next_step[other];
-                        *stale = (*stale * STALE_GROWTH).min(MAX_FACTOR * step);
+                        *stale = smaller(*stale * STALE_GROWTH, MAX_FACTOR * step);
                     }
                     // A step cut short to land on the limit whose error allowed more than
                     // MAX_FACTOR times it says little about the step the solution allows;
                     // keep the longer proposal. Finite, so that an FMU state can carry it (a
                     // step of 1.7e308 would propose ten times that).
-                    carried.next_step[pair] = if step < proposed && factor == MAX_FACTOR {
-                        next_proposal.max(proposed)
-                    } else {
-                        next_proposal
-                    }
-                    .min(f64::MAX);
+                    let kept =
+                        if step < proposed && factor == MAX_FACTOR && proposed > next_proposal {
+                            proposed
+                        } else {
+                            next_proposal
+                        };
+                    carried.next_step[pair] = smaller(kept, f64::MAX);
                     if s_next >= target {
                         held.clear();
                         if s_next > target {
@@ -379,7 +380,11 @@ impl EmbeddedRk {
         let k = &*k;
         // sc_i = atol_i + rtol max(|x_i|, |x_new_i|) with atol_i = rtol nominal_i: one
         // division per state and step, and the factor rtol applied to the sums.
-        let scale = |i: usize| nominals[i] + x[i].abs().max(next[i].abs());
+        // Both states are finite here: a plain comparison is `max` (without its NaN rules).
+        let scale = |i: usize| {
+            let (old, new) = (x[i].abs(), next[i].abs());
+            nominals[i] + if new > old { new } else { old }
+        };
         let mean = |sum: f64| sum / (n as f64 * rtol * rtol);
         let error = match tableau.error {
             ErrorEstimate::Embedded(e) => {
@@ -576,6 +581,17 @@ fn choose(pairs: &[usize], proposals: &[f64; PAIR_COUNT], remaining: f64, landin
         }
     }
     best.0
+}
+
+/// The smaller of `a` and `b`, neither NaN (a comparison, without `f64::min`'s NaN rules): the
+/// step sizes are never NaN.
+#[inline(always)]
+fn smaller(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
 }
 
 /// How much longer than proposed a step that lands on the limit may be: when landing on

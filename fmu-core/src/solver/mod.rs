@@ -255,7 +255,7 @@ impl Integrator {
         if target == self.point.at {
             x.copy_from_slice(&self.point.x[..n]);
         } else {
-            self.held.evaluate(target, x);
+            self.held.evaluate::<S>(target, x);
         }
         Ok(())
     }
@@ -450,7 +450,15 @@ fn axpy(out: &mut [f64], x: &[f64], a: f64, k: &[f64]) {
 /// sum with a NaN is NaN (one pass without a branch per value).
 #[inline(always)]
 pub(crate) fn all_finite(values: &[f64]) -> bool {
-    !values.iter().fold(0.0, |sum, v| sum + v * 0.0).is_nan()
+    // Two sums, of the even and the odd values: one SIMD lane each.
+    let mut pairs = values.chunks_exact(2);
+    let mut sums = [0.0; 2];
+    for pair in &mut pairs {
+        sums[0] += pair[0] * 0.0;
+        sums[1] += pair[1] * 0.0;
+    }
+    let rest: f64 = pairs.remainder().iter().map(|v| v * 0.0).sum();
+    !(sums[0] + sums[1] + rest).is_nan()
 }
 
 #[cfg(test)]
