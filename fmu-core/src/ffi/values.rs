@@ -1,10 +1,10 @@
 //! `fmi2Get*` and `fmi2Set*`: the host's arrays as slices, then the instance's getter or
 //! setter. The models have Real and Integer (the runtime's `solver`) variables only.
 
-use super::boundary::{call, host_slice, host_slice_mut, ready, status, MAX_VALUE_REFERENCES};
+use super::boundary::{call, fast_or_full, host_arrays, host_slice, host_slice_mut};
 use crate::c_types::*;
-use crate::call_sequence::{ApiFunction, Function};
-use crate::instance::{FmiError, FmiResult, Instance};
+use crate::call_sequence::{ApiFunction, Function, Standard};
+use crate::instance::{FastPath, FmiError, FmiResult, Instance};
 use crate::model::Model;
 
 /// # Safety
@@ -45,6 +45,7 @@ unsafe fn set_values<M: Model, T>(
 
 /// # Safety
 /// FMI 2.0 pointer rules.
+#[inline(always)]
 pub unsafe fn get_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -55,26 +56,63 @@ pub unsafe fn get_real<M: Model>(
     // the host's arrays there, values up to date, every value reference in the lookup
     // table, every value finite): a copy, and nothing that can fail or compute. Anything
     // else takes the full call, which refuses it with its log line.
-    let copied = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        match ready::<M, _>(c, Function::GetReal) {
-            Some(instance) if n <= MAX_VALUE_REFERENCES && !vr.is_null() && !values.is_null() => {
-                let vrs = std::slice::from_raw_parts(vr, n);
-                let out = std::slice::from_raw_parts_mut(values, n);
-                instance.read_reals(vrs, out)
-            }
-            _ => false,
-        }
-    }))
-    .unwrap_or(false);
-    if copied {
-        return status(Status::Ok);
-    }
+    fast_or_full::<M>(
+        c,
+        (FastPath::Read, Standard::Fmi2),
+        host_arrays(n, vr, values),
+        |instance| {
+            let vrs = std::slice::from_raw_parts(vr, n);
+            instance.read_reals(vrs, std::slice::from_raw_parts_mut(values, n))
+        },
+        || get_real_checked::<M>(c, vr, n, values),
+    )
+}
+
+/// [`get_real`] with every check (out of line; `extern "C"`, so that it cannot unwind and
+/// the fast path jumps to it: a tail call, no frame of its own).
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+#[inline(never)]
+unsafe extern "C" fn get_real_checked<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *mut f64,
+) -> fmi2Status {
     get_values(c, Function::GetReal, vr, n, values, Instance::<M>::get_real)
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
+#[inline(always)]
 pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    values: *const f64,
+) -> fmi2Status {
+    // As fmi2GetReal's: the common case (inputs within their rules, in a state that allows
+    // setting them) in a few compares, anything else through the full call.
+    fast_or_full::<M>(
+        c,
+        (FastPath::WriteInputs, Standard::Fmi2),
+        host_arrays(n, vr, values),
+        |instance| {
+            let vrs = std::slice::from_raw_parts(vr, n);
+            instance.write_inputs(vrs, std::slice::from_raw_parts(values, n))
+        },
+        || set_real_checked::<M>(c, vr, n, values),
+    )
+}
+
+/// [`set_real`] with every check (out of line; `extern "C"`, so that the fast path jumps to
+/// it).
+///
+/// # Safety
+/// FMI 2.0 pointer rules.
+#[inline(never)]
+unsafe extern "C" fn set_real_checked<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
