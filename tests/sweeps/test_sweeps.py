@@ -146,8 +146,11 @@ def test_a_worker_killed_in_the_middle_of_a_sweep_loses_no_sample(pendulum_loop,
 
 
 class Poison:
-    """A worker plugin that kills its worker process whenever it starts a task holding
-    sample 3, as a crashing model would."""
+    """A worker plugin that kills its worker process whenever it starts a run task holding
+    sample 3, as a model that crashes in its run would (its check, an initialization,
+    passes). Killing the check tasks too doubled the worker deaths to 8, and once in four
+    runs on a quiet machine a restarted worker died while its nanny was still starting it,
+    the nanny gave up and the cluster was left without workers (a dask race, not the sweep's)."""
 
     name = "poison-sample-3"
 
@@ -156,7 +159,7 @@ class Poison:
 
     def transition(self, key, start, finish, **kwargs):
         first, count = (int(x) for x in str(key).rsplit("-", 2)[1:])
-        if finish == "executing" and first <= 3 < first + count:
+        if finish == "executing" and "-check-" not in str(key) and first <= 3 < first + count:
             os._exit(1)
 
 
