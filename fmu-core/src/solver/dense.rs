@@ -63,6 +63,18 @@ impl Held {
         self.form != Form::None && self.from <= s && s <= self.to
     }
 
+    /// Rows 0 and 1 as two work arrays, while no step is held (the steps taken before the
+    /// next polynomial replaces them: every form has rows 0 and 1).
+    pub fn scratch(&mut self) -> (&mut [f64], &mut [f64]) {
+        debug_assert!(self.form == Form::None);
+        let n = self.n;
+        self.scratch_rows().split_at_mut(n)
+    }
+
+    fn scratch_rows(&mut self) -> &mut [f64] {
+        &mut self.rows[..2 * self.n]
+    }
+
     /// Row `i` (0 is the state at `from`).
     pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
         &mut self.rows[i * self.n..(i + 1) * self.n]
@@ -99,21 +111,25 @@ impl Held {
         }
     }
 
-    /// The cubic Hermite polynomial through `(y0, f0)` and `(y1, f1)` over a step `dt`: the
-    /// fallback when a method's own polynomial is not finite.
-    pub fn hermite(&mut self, y0: &[f64], f0: &[f64], y1: &[f64], f1: &[f64], dt: f64) {
+    /// The cubic Hermite polynomial through `(y0, f0)` and `(y1, f1)` over a step `dt`, `y0`
+    /// the state at `from` in row 0: the fallback when a method's own polynomial is not
+    /// finite.
+    pub fn hermite(&mut self, f0: &[f64], y1: &[f64], f1: &[f64], dt: f64) {
         self.form = Form::Powers { rows: 3 };
-        self.row_mut(0).copy_from_slice(y0);
         for i in 0..self.n {
-            let delta = y1[i] - y0[i];
+            let delta = y1[i] - self.rows[i];
             self.rows[self.n + i] = dt * f0[i];
             self.rows[2 * self.n + i] = 3.0 * delta - dt * (2.0 * f0[i] + f1[i]);
             self.rows[3 * self.n + i] = dt * (f0[i] + f1[i]) - 2.0 * delta;
         }
     }
 
-    /// The held step as fields of an FMU state.
+    /// The held step as fields of an FMU state. Without one, the scratch rows are zeros: a
+    /// failed trial may have left a non-finite value there, which no FMU state carries.
     pub fn fields(&mut self, f: &mut impl Fields) {
+        if self.form == Form::None {
+            self.scratch_rows().fill(0.0);
+        }
         f.member("held step form", &mut self.form, &Form::ALL);
         f.real("held step start", &mut self.from);
         f.real("held step end", &mut self.to);
@@ -145,7 +161,8 @@ mod tests {
         // y = t^3 on [0, 2]: the Hermite cubic is exact.
         held.from = 0.0;
         held.to = 2.0;
-        held.hermite(&[0.0], &[0.0], &[8.0], &[12.0], 2.0);
+        held.rows[0] = 0.0;
+        held.hermite(&[0.0], &[8.0], &[12.0], 2.0);
         for s in [0.0, 0.5, 1.3, 2.0] {
             held.evaluate(s, &mut out);
             assert!((out[0] - s * s * s).abs() < 1e-14, "{s}: {out:?}");

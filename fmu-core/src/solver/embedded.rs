@@ -97,21 +97,22 @@ const GROWTH_BOUND: [f64; 9] = {
     }
     bound
 };
-/// Rows of stage derivatives: DOP853's 12 stages, the end derivative and its 3 dense stages.
-const MAX_ROWS: usize = 16;
+/// Rows of stage derivatives: DOP853's 12 stages and the end derivative.
+const MAX_ROWS: usize = 13;
+/// The most stage derivatives a polynomial weighs: DOP853's 16 (its 3 dense stages too).
+const MAX_DENSE_WEIGHTS: usize = 16;
 
-/// Work arrays of the embedded pairs.
+/// Work arrays of the embedded pairs. The other work arrays of a step are rows of the held
+/// step's polynomial, free while a step is taken ([`Held::scratch`]): a trial's stage and
+/// second error accumulator; while the polynomial of the last step is made, the state at the
+/// step's start (its row 0), DOP853's three dense stages and their stage.
 pub struct EmbeddedRk {
     nominals: Vec<f64>,
     /// `MAX_ROWS` rows of stage derivatives of the current trial step (row 0 is the
     /// derivative at its start, row `s` the one at its end).
     k: Vec<f64>,
-    stage: Vec<f64>,
+    /// The new state of a trial step; once accepted, the state at the step's start.
     next: Vec<f64>,
-    /// The state at the start of the last accepted step, when it has a polynomial.
-    old: Vec<f64>,
-    /// A second accumulator of the error estimate (DOP853's 3rd-order one).
-    error3: Vec<f64>,
 }
 
 impl Tableau {
@@ -159,17 +160,14 @@ impl EmbeddedRk {
         EmbeddedRk {
             nominals: nominals.to_vec(),
             k: vec![0.0; MAX_ROWS * n],
-            stage: vec![0.0; n],
             next: vec![0.0; n],
-            old: vec![0.0; n],
-            error3: vec![0.0; n],
         }
     }
 
-    /// `rows` rows (at most the pairs' 16) of the stage derivatives' work array, as the work
+    /// `rows` rows (at most the pairs' 13) of the stage derivatives' work array, as the work
     /// array of another method: nothing in them outlives a step.
     pub fn work_rows(&mut self, rows: usize) -> &mut [f64] {
-        let n = self.stage.len();
+        let n = self.next.len();
         &mut self.k[..rows * n]
     }
 
@@ -193,6 +191,9 @@ impl EmbeddedRk {
         held: &mut Held,
     ) -> Result<(), SolverFailure> {
         let n = point.x.len();
+        // The held step ends at the point (none answers a time past it): its rows are the
+        // steps' work arrays until the last step's polynomial replaces them.
+        held.clear();
         if pairs.iter().any(|&m| carried.next_step[m] <= 0.0) {
             self.initial_step(
                 pairs,
@@ -202,6 +203,7 @@ impl EmbeddedRk {
                 target - point.at,
                 carried,
                 statistics,
+                held,
             );
         }
         let landing = limit == target;
@@ -248,7 +250,17 @@ impl EmbeddedRk {
             // inputs there makes it useless), and the next step evaluates it at its start.
             let end_derivative = tableau.fsal() || s_next != target;
             let span = (at, s_next);
-            match self.trial(tableau, rtol, f, span, end_derivative, point, statistics) {
+            let trial = self.trial(
+                tableau,
+                rtol,
+                f,
+                span,
+                end_derivative,
+                point,
+                statistics,
+                held,
+            );
+            match trial {
                 Some(error) if error <= 1.0 => {
                     // The new state in, the old one to `next` (no copies).
                     std::mem::swap(&mut point.x, &mut self.next);
@@ -284,7 +296,6 @@ impl EmbeddedRk {
                     if s_next >= target {
                         held.clear();
                         if s_next > target {
-                            std::mem::swap(&mut self.old, &mut self.next);
                             self.dense(tableau, f, (at, s_next), point, statistics, held);
                         }
                         return Ok(());
@@ -307,9 +318,11 @@ impl EmbeddedRk {
     }
 
     /// One step from `point` to `s_next` into `self.next`, with the stage derivatives in
-    /// `self.k` (the derivative at the end too when `end_derivative`). Returns the error
-    /// norm, or `None` when the new state, its derivative or the error is not finite
-    /// (checked once: a non-finite stage spreads into them).
+    /// `self.k` (the derivative at the end too when `end_derivative`) and the held step's
+    /// scratch rows as work arrays. Returns the error norm, or `None` when the new state,
+    /// its derivative or the error is not finite (checked once: a non-finite stage spreads
+    /// into them).
+    #[allow(clippy::too_many_arguments)]
     fn trial(
         &mut self,
         tableau: &Tableau,
@@ -319,19 +332,14 @@ impl EmbeddedRk {
         end_derivative: bool,
         point: &Point,
         statistics: &mut Statistics,
+        held: &mut Held,
     ) -> Option<f64> {
         let x = &point.x[..];
         let n = x.len();
         let dt = s_next - at;
         let stages = tableau.b.len();
-        let EmbeddedRk {
-            nominals,
-            k,
-            stage,
-            next,
-            error3,
-            ..
-        } = self;
+        let EmbeddedRk { nominals, k, next } = self;
+        let (stage, error3) = held.scratch();
         k[..n].copy_from_slice(&point.derivative);
         for i in 1..stages {
             let (done, rest) = k.split_at_mut(i * n);
@@ -388,8 +396,9 @@ impl EmbeddedRk {
     }
 
     /// The polynomial of the step just accepted from `from` to `to` (the state at its start
-    /// in `self.old`, its stage derivatives in `self.k`) into `held`. DOP853's takes three
-    /// more evaluations; a polynomial that is not finite gives way to the cubic Hermite one.
+    /// in `self.next`, its stage derivatives in `self.k`) into `held`. DOP853's takes three
+    /// more evaluations, whose stages are rows 1 to 4 of the polynomial until its own rows
+    /// replace them; a polynomial that is not finite gives way to the cubic Hermite one.
     fn dense(
         &mut self,
         tableau: &Tableau,
@@ -404,8 +413,8 @@ impl EmbeddedRk {
         let stages = tableau.b.len();
         held.from = from;
         held.to = to;
-        held.row_mut(0).copy_from_slice(&self.old);
-        let mut column = [0.0; MAX_ROWS];
+        held.row_mut(0).copy_from_slice(&self.next);
+        let mut column = [0.0; MAX_DENSE_WEIGHTS];
         match tableau.dense {
             DenseOutput::Powers(p) => {
                 let rows = p[0].len();
@@ -418,32 +427,39 @@ impl EmbeddedRk {
                 held.form = Form::Powers { rows };
             }
             DenseOutput::Dop853 { c, a, d } => {
+                // Rows 0 to 3 (the state at the start, then the dense stages' derivatives,
+                // which follow the step's 13 rows of `k` as stage derivatives 13 to 15) and
+                // rows 4 to 7 (the dense stages' stage, then the polynomial's last rows).
+                let k = &self.k[..(stages + 1) * n];
+                let (low, high) = held.rows.split_at_mut(4 * n);
                 for (e, (c, a)) in c.iter().zip(a).enumerate() {
-                    let row = stages + 1 + e;
-                    let (done, rest) = self.k.split_at_mut(row * n);
-                    combine(&mut self.stage, &self.old, dt, a, done);
-                    f(from + c * dt, &self.stage, &mut rest[..n]);
+                    let (done, rest) = low.split_at_mut((1 + e) * n);
+                    let (old, dense_stages) = done.split_at(n);
+                    let stage = &mut high[..n];
+                    combine_over(stage, old, dt, a, k, dense_stages);
+                    f(from + c * dt, stage, &mut rest[..n]);
                 }
                 statistics.evaluations += 3;
-                let (f_old, f_new) = (&self.k[..n], &self.k[stages * n..(stages + 1) * n]);
-                for i in 0..n {
-                    let delta = point.x[i] - self.old[i];
-                    held.rows[n + i] = delta;
-                    held.rows[2 * n + i] = dt * f_old[i] - delta;
-                    held.rows[3 * n + i] = 2.0 * delta - dt * (f_new[i] + f_old[i]);
-                }
                 for (r, d) in d.iter().enumerate() {
                     for (j, w) in d.iter().enumerate() {
                         column[j] = dt * w;
                     }
-                    weighted(held.row_mut(4 + r), &column[..d.len()], &self.k);
+                    let out = &mut high[r * n..(r + 1) * n];
+                    weighted_over(out, &column[..d.len()], k, &low[n..]);
+                }
+                let (f_old, f_new) = (&k[..n], &k[stages * n..]);
+                for i in 0..n {
+                    let delta = point.x[i] - low[i];
+                    low[n + i] = delta;
+                    low[2 * n + i] = dt * f_old[i] - delta;
+                    low[3 * n + i] = 2.0 * delta - dt * (f_new[i] + f_old[i]);
                 }
                 held.form = Form::Alternating;
             }
         }
         if !all_finite(&held.rows) {
             let f_old = &self.k[..n];
-            held.hermite(&self.old, f_old, &point.x, &point.derivative, dt);
+            held.hermite(f_old, &point.x, &point.derivative, dt);
         }
     }
 
@@ -460,16 +476,16 @@ impl EmbeddedRk {
         h: f64,
         carried: &mut Carried,
         statistics: &mut Statistics,
+        held: &mut Held,
     ) {
         let (x, f0) = (&point.x[..], &point.derivative[..]);
         let n = x.len();
         let EmbeddedRk {
             nominals,
             k,
-            stage,
             next: scale,
-            ..
         } = self;
+        let (stage, _) = held.scratch();
         for i in 0..n {
             scale[i] = rtol * (nominals[i] + x[i].abs());
         }
@@ -594,11 +610,40 @@ fn weighted(out: &mut [f64], weights: &[f64], k: &[f64]) {
 
 /// `out = x + dt * sum_j weights_j k_j` over the first `weights.len()` rows of `k`.
 #[inline(always)]
-#[allow(clippy::needless_range_loop)]
 fn combine(out: &mut [f64], x: &[f64], dt: f64, weights: &[f64], k: &[f64]) {
     weighted(out, weights, k);
+    offset(out, x, dt);
+}
+
+/// `out = x + dt * out`.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+fn offset(out: &mut [f64], x: &[f64], dt: f64) {
     let x = &x[..out.len()];
     for i in 0..out.len() {
         out[i] = x[i] + dt * out[i];
     }
+}
+
+/// [`weighted`] over the rows of `k` and then those of `more`, as if they followed them:
+/// the same sums in the same order.
+#[allow(clippy::needless_range_loop)]
+fn weighted_over(out: &mut [f64], weights: &[f64], k: &[f64], more: &[f64]) {
+    let n = out.len();
+    let split = (k.len() / n).min(weights.len());
+    weighted(out, &weights[..split], k);
+    for (j, &w) in weights[split..].iter().enumerate() {
+        if w != 0.0 {
+            let row = &more[j * n..j * n + n];
+            for i in 0..n {
+                out[i] += w * row[i];
+            }
+        }
+    }
+}
+
+/// [`combine`] over the rows of `k` and then those of `more`.
+fn combine_over(out: &mut [f64], x: &[f64], dt: f64, weights: &[f64], k: &[f64], more: &[f64]) {
+    weighted_over(out, weights, k, more);
+    offset(out, x, dt);
 }
