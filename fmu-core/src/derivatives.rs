@@ -19,6 +19,7 @@
 use num_dual::{Dual2_64, Dual64};
 
 use crate::declaration::{ModelDeclaration, Slot};
+use crate::fmu_state::Fields;
 use crate::model::{Model, Slices};
 use crate::variables::{is_known, Phase};
 
@@ -268,8 +269,10 @@ pub struct InputPolynomials {
     /// Five arrays with one element per input, one after the other in one allocation: the
     /// first and the second time derivatives, the inputs at the time last evaluated (a work
     /// array), and the values and first derivatives at the start of the current step, to
-    /// return to.
-    arrays: Vec<f64>,
+    /// return to. Empty until an input derivative is set (most hosts never set one): the
+    /// derivatives are then all zero.
+    arrays: Box<[f64]>,
+    inputs: usize,
 }
 
 /// The arrays of [`InputPolynomials`].
@@ -278,33 +281,55 @@ const ARRAYS: usize = 5;
 impl InputPolynomials {
     pub fn new(inputs: usize) -> InputPolynomials {
         InputPolynomials {
-            arrays: vec![0.0; ARRAYS * inputs],
+            arrays: Box::default(),
+            inputs,
         }
     }
 
     fn inputs(&self) -> usize {
-        self.arrays.len() / ARRAYS
+        self.inputs
+    }
+
+    /// The arrays, allocated (all zero) by the first call that needs them.
+    fn allocated(&mut self) -> &mut [f64] {
+        if self.arrays.is_empty() {
+            self.arrays = vec![0.0; ARRAYS * self.inputs].into_boxed_slice();
+        }
+        &mut self.arrays
     }
 
     /// The first and second time derivatives of the inputs: `[first, second][k - 1][i]` is
-    /// the k-th time derivative of input i.
-    pub fn derivatives(&self) -> [&[f64]; MAX_DERIVATIVE_ORDER] {
+    /// the k-th time derivative of input i (the arrays are allocated if they are not yet).
+    pub fn derivatives(&mut self) -> [&[f64]; MAX_DERIVATIVE_ORDER] {
         let n = self.inputs();
-        [&self.arrays[..n], &self.arrays[n..2 * n]]
+        let arrays = self.allocated();
+        [&arrays[..n], &arrays[n..2 * n]]
     }
 
-    /// Every input's first time derivative, then every input's second: what
-    /// `fmi2SetRealInputDerivatives` sets.
-    pub fn derivatives_mut(&mut self) -> &mut [f64] {
-        let n = self.inputs();
-        &mut self.arrays[..MAX_DERIVATIVE_ORDER * n]
+    /// Every input's first time derivative, then every input's second (what
+    /// `fmi2SetRealInputDerivatives` sets), as fields of an FMU state: zeros while none was
+    /// set, and the arrays are allocated when a state read has one that is not (+0.0).
+    pub fn fields(&mut self, f: &mut impl Fields) {
+        let count = MAX_DERIVATIVE_ORDER * self.inputs();
+        if !self.arrays.is_empty() {
+            f.reals("input derivatives", &mut self.arrays[..count]);
+            return;
+        }
+        for i in 0..count {
+            let mut value = 0.0;
+            f.real("input derivatives", &mut value);
+            if value.to_bits() != 0 || !self.arrays.is_empty() {
+                self.allocated()[i] = value;
+            }
+        }
     }
 
-    /// The `order`-th time derivative (1 or 2) of input `i`.
+    /// The `order`-th time derivative (1 or 2) of input `i` (the arrays are allocated if
+    /// they are not yet).
     pub fn derivative_mut(&mut self, order: usize, i: usize) -> Option<&mut f64> {
         let n = self.inputs();
         (i < n && (1..=MAX_DERIVATIVE_ORDER).contains(&order))
-            .then(|| &mut self.arrays[(order - 1) * n + i])
+            .then(|| &mut self.allocated()[(order - 1) * n + i])
     }
 
     /// The five arrays, in the order of the field's description.
@@ -319,15 +344,18 @@ impl InputPolynomials {
 
     /// Back to constant inputs.
     pub fn clear(&mut self) {
-        self.derivatives_mut().fill(0.0);
+        let n = self.inputs();
+        if let Some(derivatives) = self.arrays.get_mut(..MAX_DERIVATIVE_ORDER * n) {
+            derivatives.fill(0.0);
+        }
     }
 
     /// Whether no input derivative is set: the inputs are constant over a step.
     pub fn is_constant(&self) -> bool {
         let n = self.inputs();
-        self.arrays[..MAX_DERIVATIVE_ORDER * n]
-            .iter()
-            .all(|d| *d == 0.0)
+        self.arrays
+            .get(..MAX_DERIVATIVE_ORDER * n)
+            .is_none_or(|derivatives| derivatives.iter().all(|d| *d == 0.0))
     }
 
     /// The inputs `s` seconds after the expansion point, where they are `values`.
@@ -342,8 +370,13 @@ impl InputPolynomials {
         at
     }
 
-    /// Remembers the inputs at the start of a step, for [`InputPolynomials::undo_step`].
+    /// Remembers the inputs at the start of a step, for [`InputPolynomials::undo_step`]
+    /// (nothing to remember while no derivative was ever set: the step leaves them as they
+    /// are).
     pub fn begin_step(&mut self, values: &[f64]) {
+        if self.arrays.is_empty() {
+            return;
+        }
         let [first, _, _, start_values, start_first] = self.all_mut();
         start_values.copy_from_slice(values);
         start_first.copy_from_slice(first);
@@ -351,6 +384,9 @@ impl InputPolynomials {
 
     /// Back to the inputs at the start of the step (a step that is not kept).
     pub fn undo_step(&mut self, values: &mut [f64]) {
+        if self.arrays.is_empty() {
+            return;
+        }
         let [first, _, _, start_values, start_first] = self.all_mut();
         values.copy_from_slice(start_values);
         first.copy_from_slice(start_first);
@@ -442,9 +478,10 @@ mod tests {
         let mut polynomials = InputPolynomials::new(2);
         let mut values = [1.0, -2.0];
         assert_eq!(polynomials.evaluate(&values, 0.5), [1.0, -2.0]);
-        polynomials
-            .derivatives_mut()
-            .copy_from_slice(&[2.0, 0.0, 0.0, 4.0]);
+        // Nothing allocated until a derivative is set.
+        assert!(polynomials.arrays.is_empty() && polynomials.is_constant());
+        *polynomials.derivative_mut(1, 0).unwrap() = 2.0;
+        *polynomials.derivative_mut(2, 1).unwrap() = 4.0;
         assert_eq!(polynomials.evaluate(&values, 0.5), [2.0, -1.5]);
         polynomials.advance(&mut values, 0.5);
         assert_eq!(values, [2.0, -1.5]);

@@ -191,9 +191,6 @@ pub struct Instance<M: Model> {
     derivatives_valid: bool,
     pub time: f64,
     pub experiment: ExperimentSetup,
-    /// The outputs as the equations give them while the ones with `initial="exact"` still
-    /// hold what the host set (before initialization ends).
-    computed_outputs: Vec<f64>,
     /// The runtime's parameters `solver` and `fixed_step`.
     pub solver: SolverSettings,
     integrator: Integrator,
@@ -215,7 +212,6 @@ pub struct Instance<M: Model> {
 impl<M: Model> Instance<M> {
     pub fn new(logger: Logger, resource_location: Option<PathBuf>) -> Instance<M> {
         let decl = &M::DECLARATION;
-        let nominals: Vec<f64> = decl.states.iter().map(|s| s.nominal).collect();
         let mut instance = Instance {
             logger,
             interface: Interface::CoSimulation,
@@ -228,9 +224,8 @@ impl<M: Model> Instance<M> {
             derivatives_valid: false,
             time: 0.0,
             experiment: ExperimentSetup::default(),
-            computed_outputs: vec![0.0; decl.outputs.len()],
             solver: SolverSettings::default(),
-            integrator: Integrator::new(&nominals),
+            integrator: Integrator::new(M::NOMINALS),
             step_start: vec![0.0; decl.states.len()],
             input_polynomials: InputPolynomials::new(decl.inputs.len()),
             duals: None,
@@ -346,22 +341,17 @@ impl<M: Model> Instance<M> {
         let v = &mut self.values;
         if initializing {
             M::slice_initial_states(&v.parameters, &v.inputs, &v.outputs, &mut v.states);
-            M::slice_outputs(
-                &v.parameters,
-                &v.inputs,
-                &v.states,
-                &mut self.computed_outputs,
-            );
-            let calculated = M::DECLARATION.outputs.iter().map(|o| !o.initial.is_exact());
-            for ((value, computed), calculated) in v
-                .outputs
-                .iter_mut()
-                .zip(&self.computed_outputs)
-                .zip(calculated)
-            {
-                if calculated {
-                    *value = *computed;
-                }
+            // The outputs with `initial="exact"` keep what the host set: put aside while the
+            // equations give every output (an allocation only for a model with such outputs,
+            // and only before initialization ends).
+            let outputs = M::DECLARATION.outputs.iter().enumerate();
+            let kept: Vec<(usize, f64)> = outputs
+                .filter(|(_, o)| o.initial.is_exact())
+                .map(|(i, _)| (i, v.outputs[i]))
+                .collect();
+            M::slice_outputs(&v.parameters, &v.inputs, &v.states, &mut v.outputs);
+            for (i, value) in kept {
+                v.outputs[i] = value;
             }
         } else {
             M::slice_outputs(&v.parameters, &v.inputs, &v.states, &mut v.outputs);

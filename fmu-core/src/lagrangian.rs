@@ -449,6 +449,7 @@ mod tests {
 
     impl Variables for Leaky {
         const DECLARATION: crate::ModelDeclaration = DECLARATION;
+        const NOMINALS: &'static [f64] = <Polar as Variables>::NOMINALS;
         type Parameters<T: Copy> = Parameters<T>;
         type Inputs<T: Copy> = Inputs<T>;
         type States<T: Copy> = States<T>;

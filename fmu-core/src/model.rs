@@ -346,6 +346,9 @@ unsafe impl<T: Copy> View<T> for NoVariables<T> {
 /// disagree.
 pub trait Variables: 'static {
     const DECLARATION: ModelDeclaration;
+    /// The states' nominal values, in declaration order: a table in the library, which
+    /// every instance's integrator reads (no copy per instance).
+    const NOMINALS: &'static [f64];
     type Parameters<T: Copy>: View<T>;
     type Inputs<T: Copy>: View<T>;
     /// The states, and in the same fields their time derivatives: `dx.q1 = x.dq1`.

@@ -68,6 +68,7 @@ struct Panicking;
 
 impl Variables for Panicking {
     const DECLARATION: ModelDeclaration = DECLARATION;
+    const NOMINALS: &'static [f64] = <Oscillator as Variables>::NOMINALS;
     type Parameters<T: Copy> = Parameters<T>;
     type Inputs<T: Copy> = Inputs<T>;
     type States<T: Copy> = States<T>;

@@ -6,7 +6,8 @@
 //! - the typed views of its variables, `#[repr(C)]` structs generic over the scalar, one field
 //!   per variable: `Parameters<T>`, `Inputs<T>`, `States<T>` (also the derivatives' view) and
 //!   `Outputs<T>`, each with `START` (the start values) for `T = f64`;
-//! - `impl fmu_core::Variables for Model`, which ties the views to the model type.
+//! - `impl fmu_core::Variables for Model`, which ties the views to the model type, with
+//!   `NOMINALS`, the states' nominal values read from the declaration as one table.
 //!
 //! A proc-macro rather than `macro_rules!` because the value references are assigned and
 //! checked while the macro expands: a clash, a reserved value reference or a name declared
@@ -391,6 +392,7 @@ fn expand(model: &ModelInput) -> syn::Result<TokenStream> {
         quote! { &[#(#entries),*] }
     };
 
+    let state_indices = 0..model.states.variables.len();
     let table = |t: &str| Ident::new(t, Span::call_site());
     let views = [
         view(
@@ -447,6 +449,7 @@ fn expand(model: &ModelInput) -> syn::Result<TokenStream> {
 
         impl ::fmu_core::Variables for #name {
             const DECLARATION: ::fmu_core::ModelDeclaration = DECLARATION;
+            const NOMINALS: &'static [f64] = &[#(DECLARATION.states[#state_indices].nominal),*];
             type Parameters<T: Copy> = Parameters<T>;
             type Inputs<T: Copy> = Inputs<T>;
             type States<T: Copy> = States<T>;

@@ -34,10 +34,7 @@ impl<M: Model> Instance<M> {
                 declared[i].rule.check_value(v)
             });
         }
-        f.reals(
-            "input derivatives",
-            self.input_polynomials.derivatives_mut(),
-        );
+        self.input_polynomials.fields(f);
         f.reals("states", &mut self.values.states);
         for (value, declared) in self.values.outputs.iter_mut().zip(decl.outputs) {
             if declared.initial.is_exact() {

@@ -590,7 +590,10 @@ fn setting_a_value_to_what_it_is_restarts_nothing_and_a_change_restarts_where_th
         .iter()
         .map(|s| s.nominal)
         .collect();
-    fresh.integrator = crate::solver::Integrator::new(&nominals);
+    // The model's table of nominals is the declaration's.
+    let table = <DrivenPendulum as crate::model::Variables>::NOMINALS;
+    assert_eq!(table, nominals);
+    fresh.integrator = crate::solver::Integrator::new(table);
     fresh.integrator.restore(carried);
     fresh.values.inputs[0] = -0.9;
     assert_eq!((fresh.time, &fresh.values.states), (at, &states));

@@ -107,7 +107,8 @@ const MAX_DENSE_WEIGHTS: usize = 16;
 /// second error accumulator; while the polynomial of the last step is made, the state at the
 /// step's start (its row 0), DOP853's three dense stages and their stage.
 pub struct EmbeddedRk {
-    nominals: Vec<f64>,
+    /// The states' nominal values (the model's table).
+    nominals: &'static [f64],
     /// `MAX_ROWS` rows of stage derivatives of the current trial step (row 0 is the
     /// derivative at its start, row `s` the one at its end).
     k: Vec<f64>,
@@ -155,10 +156,10 @@ impl Tableau {
 }
 
 impl EmbeddedRk {
-    pub fn new(nominals: &[f64]) -> EmbeddedRk {
+    pub fn new(nominals: &'static [f64]) -> EmbeddedRk {
         let n = nominals.len();
         EmbeddedRk {
-            nominals: nominals.to_vec(),
+            nominals,
             k: vec![0.0; MAX_ROWS * n],
             next: vec![0.0; n],
         }

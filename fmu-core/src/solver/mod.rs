@@ -168,8 +168,8 @@ pub struct Integrator {
 }
 
 impl Integrator {
-    /// An integrator for states with these nominal values.
-    pub fn new(nominals: &[f64]) -> Integrator {
+    /// An integrator for states with these nominal values (a model's table, not copied).
+    pub fn new(nominals: &'static [f64]) -> Integrator {
         let n = nominals.len();
         Integrator {
             embedded: EmbeddedRk::new(nominals),
