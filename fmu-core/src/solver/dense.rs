@@ -5,6 +5,7 @@
 //! `θ = (s - from) / (to - from)`, and DOP853's polynomial of degree 7 in nested powers of
 //! `θ` and `1 - θ`.
 
+use super::all_finite;
 use crate::fmu_state::Fields;
 
 /// The form of the polynomial the held step keeps.
@@ -32,24 +33,40 @@ impl Form {
 /// The most coefficient rows of any form, `y0` included (DOP853's 8).
 pub const MAX_ROWS: usize = 8;
 
+impl Form {
+    /// The coefficient rows of the form, `y0` included (none without a held step).
+    fn rows(self) -> usize {
+        match self {
+            Form::None => 0,
+            Form::Powers { rows } => rows + 1,
+            Form::Alternating => MAX_ROWS,
+        }
+    }
+}
+
 /// The polynomial of the last accepted step from `from` to `to` (offsets from the origin of
-/// time), or none.
+/// time), or none, in the last rows of the integrator's one work array.
 pub struct Held {
     pub form: Form,
     pub from: f64,
     pub to: f64,
-    /// `MAX_ROWS` rows of `n`: row 0 is the state at `from`.
-    pub rows: Vec<f64>,
+    /// Rows of `n`: the polynomial is the last `MAX_ROWS` (its row 0 the state at `from`);
+    /// the others, and the polynomial's own while no step is held, are the work arrays of
+    /// the steps ([`Held::work`]): a held step ends where the next step starts, so no time
+    /// a step is taken for needs it.
+    work: Vec<f64>,
     n: usize,
 }
 
 impl Held {
-    pub fn new(n: usize) -> Held {
+    /// A held step of `n` states in a work array of `rows` rows (at least `MAX_ROWS`).
+    pub fn new(n: usize, rows: usize) -> Held {
+        assert!(rows >= MAX_ROWS, "the polynomial takes {MAX_ROWS} rows");
         Held {
             form: Form::None,
             from: 0.0,
             to: 0.0,
-            rows: vec![0.0; MAX_ROWS * n],
+            work: vec![0.0; rows * n],
             n,
         }
     }
@@ -63,28 +80,39 @@ impl Held {
         self.form != Form::None && self.from <= s && s <= self.to
     }
 
-    /// Rows 0 and 1 as two work arrays, while no step is held (the steps taken before the
-    /// next polynomial replaces them: every form has rows 0 and 1).
-    pub fn scratch(&mut self) -> (&mut [f64], &mut [f64]) {
+    /// The whole work array, while no step is held; its row `first_row()` on is the
+    /// polynomial the caller then makes (and sets `form`, `from` and `to` of).
+    pub fn work(&mut self) -> &mut [f64] {
         debug_assert!(self.form == Form::None);
-        let n = self.n;
-        self.scratch_rows().split_at_mut(n)
+        &mut self.work
     }
 
-    fn scratch_rows(&mut self) -> &mut [f64] {
-        &mut self.rows[..2 * self.n]
+    /// The work row where the polynomial's row 0 is.
+    pub fn first_row(&self) -> usize {
+        self.work.len() / self.n.max(1) - MAX_ROWS
     }
 
-    /// Row `i` (0 is the state at `from`).
-    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
-        &mut self.rows[i * self.n..(i + 1) * self.n]
+    /// The polynomial's `MAX_ROWS` rows.
+    fn rows(&self) -> &[f64] {
+        &self.work[self.first_row() * self.n..]
+    }
+
+    fn rows_mut(&mut self) -> &mut [f64] {
+        let first = self.first_row() * self.n;
+        &mut self.work[first..]
+    }
+
+    /// Whether the rows of the polynomial's form are all finite.
+    pub fn is_finite(&self) -> bool {
+        all_finite(&self.rows()[..self.form.rows() * self.n])
     }
 
     /// The state at `s` into `out`.
     pub fn evaluate(&self, s: f64, out: &mut [f64]) {
         let n = self.n;
         let theta = (s - self.from) / (self.to - self.from);
-        let row = |i: usize| &self.rows[i * n..(i + 1) * n];
+        let rows = self.rows();
+        let row = |i: usize| &rows[i * n..(i + 1) * n];
         match self.form {
             Form::None => {}
             Form::Powers { rows } => {
@@ -111,29 +139,37 @@ impl Held {
         }
     }
 
-    /// The cubic Hermite polynomial through `(y0, f0)` and `(y1, f1)` over a step `dt`, `y0`
-    /// the state at `from` in row 0: the fallback when a method's own polynomial is not
-    /// finite.
-    pub fn hermite(&mut self, f0: &[f64], y1: &[f64], f1: &[f64], dt: f64) {
-        self.form = Form::Powers { rows: 3 };
-        for i in 0..self.n {
-            let delta = y1[i] - self.rows[i];
-            self.rows[self.n + i] = dt * f0[i];
-            self.rows[2 * self.n + i] = 3.0 * delta - dt * (2.0 * f0[i] + f1[i]);
-            self.rows[3 * self.n + i] = dt * (f0[i] + f1[i]) - 2.0 * delta;
-        }
+    /// The work rows before the polynomial's, and the polynomial's rows.
+    pub fn parts(&mut self) -> (&mut [f64], &mut [f64]) {
+        let first = self.first_row() * self.n;
+        self.work.split_at_mut(first)
     }
 
-    /// The held step as fields of an FMU state. Without one, the scratch rows are zeros: a
-    /// failed trial may have left a non-finite value there, which no FMU state carries.
+    /// The held step as fields of an FMU state. Without one, its rows are zeros: they hold
+    /// what the last steps worked with (a failed trial may have left a non-finite value),
+    /// which no FMU state carries.
     pub fn fields(&mut self, f: &mut impl Fields) {
         if self.form == Form::None {
-            self.scratch_rows().fill(0.0);
+            self.rows_mut().fill(0.0);
         }
         f.member("held step form", &mut self.form, &Form::ALL);
         f.real("held step start", &mut self.from);
         f.real("held step end", &mut self.to);
-        f.reals("held step polynomial", &mut self.rows);
+        f.reals("held step polynomial", self.rows_mut());
+    }
+}
+
+/// The cubic Hermite polynomial through `(y0, f0)` and `(y1, f1)` over a step `dt` into the
+/// first four `rows` (the form `Powers { rows: 3 }`): the fallback when a method's own
+/// polynomial is not finite.
+pub fn hermite(rows: &mut [f64], y0: &[f64], f0: &[f64], y1: &[f64], f1: &[f64], dt: f64) {
+    let n = y0.len();
+    rows[..n].copy_from_slice(y0);
+    for i in 0..n {
+        let delta = y1[i] - y0[i];
+        rows[n + i] = dt * f0[i];
+        rows[2 * n + i] = 3.0 * delta - dt * (2.0 * f0[i] + f1[i]);
+        rows[3 * n + i] = dt * (f0[i] + f1[i]) - 2.0 * delta;
     }
 }
 
@@ -143,17 +179,24 @@ mod tests {
 
     #[test]
     fn the_forms_evaluate_their_polynomials_and_the_hermite_one_its_end_points() {
-        let mut held = Held::new(1);
+        // Two work rows before the polynomial's eight.
+        let mut held = Held::new(1, MAX_ROWS + 2);
+        assert_eq!(held.first_row(), 2);
+        held.work()[..2].copy_from_slice(&[f64::NAN, f64::NAN]);
         held.from = 1.0;
         held.to = 3.0;
         held.form = Form::Powers { rows: 2 };
-        held.rows[..3].copy_from_slice(&[1.0, 2.0, 3.0]);
+        held.rows_mut()[..3].copy_from_slice(&[1.0, 2.0, 3.0]);
+        held.rows_mut()[3] = f64::INFINITY;
+        // Only the form's rows count.
+        assert!(held.is_finite());
         let mut out = [0.0];
         held.evaluate(2.0, &mut out);
         // θ = 0.5: 1 + 0.5 (2 + 0.5 * 3).
         assert_eq!(out, [2.75]);
         held.form = Form::Alternating;
-        held.rows
+        assert!(!held.is_finite());
+        held.rows_mut()
             .copy_from_slice(&[1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
         held.evaluate(2.0, &mut out);
         // 1 + θ (1 + (1-θ) θ (1-θ) θ (1-θ) θ) at θ = 0.5.
@@ -161,8 +204,8 @@ mod tests {
         // y = t^3 on [0, 2]: the Hermite cubic is exact.
         held.from = 0.0;
         held.to = 2.0;
-        held.rows[0] = 0.0;
-        held.hermite(&[0.0], &[8.0], &[12.0], 2.0);
+        hermite(held.parts().1, &[0.0], &[0.0], &[8.0], &[12.0], 2.0);
+        held.form = Form::Powers { rows: 3 };
         for s in [0.0, 0.5, 1.3, 2.0] {
             held.evaluate(s, &mut out);
             assert!((out[0] - s * s * s).abs() < 1e-14, "{s}: {out:?}");

@@ -21,7 +21,7 @@
 //! - Finiteness is checked once per trial step, on the new state, its derivative and the
 //!   error (a non-finite stage spreads into them); the error norm divides once per state.
 
-use super::dense::{Form, Held};
+use super::dense::{hermite, Form, Held};
 use super::{all_finite, bs3, dop853, dopri5, PAIR_COUNT};
 use super::{Carried, Point, Rhs, SolverFailure, Statistics, MAX_INTERNAL_STEPS};
 
@@ -101,17 +101,22 @@ const GROWTH_BOUND: [f64; 9] = {
 const MAX_ROWS: usize = 13;
 /// The most stage derivatives a polynomial weighs: DOP853's 16 (its 3 dense stages too).
 const MAX_DENSE_WEIGHTS: usize = 16;
+/// The work row of a trial's stage; DOP853's second error accumulator is the next.
+const STAGE: usize = MAX_ROWS;
+/// The work row of the stage of DOP853's dense stages, whose derivatives follow the step's
+/// stage derivatives in rows 13 to 15 (as the polynomial's rows `d` weigh them).
+const DENSE_STAGE: usize = MAX_DENSE_WEIGHTS;
+/// Rows of the integrator's work array ([`Held`]'s): the stage derivatives, then the rows
+/// above; the held polynomial is the last 8 (from row 9), written over the stage
+/// derivatives as they are used up.
+pub const WORK_ROWS: usize = DENSE_STAGE + 1;
 
-/// Work arrays of the embedded pairs. The other work arrays of a step are rows of the held
-/// step's polynomial, free while a step is taken ([`Held::scratch`]): a trial's stage and
-/// second error accumulator; while the polynomial of the last step is made, the state at the
-/// step's start (its row 0), DOP853's three dense stages and their stage.
+/// The work arrays of the embedded pairs besides the integrator's one work array, which
+/// holds their stage derivatives (rows 0 to 12 of the current trial step: row 0 is the
+/// derivative at its start, row `s` the one at its end) and scratch rows ([`WORK_ROWS`]).
 pub struct EmbeddedRk {
     /// The states' nominal values (the model's table).
     nominals: &'static [f64],
-    /// `MAX_ROWS` rows of stage derivatives of the current trial step (row 0 is the
-    /// derivative at its start, row `s` the one at its end).
-    k: Vec<f64>,
     /// The new state of a trial step; once accepted, the state at the step's start.
     next: Vec<f64>,
 }
@@ -160,16 +165,8 @@ impl EmbeddedRk {
         let n = nominals.len();
         EmbeddedRk {
             nominals,
-            k: vec![0.0; MAX_ROWS * n],
             next: vec![0.0; n],
         }
-    }
-
-    /// `rows` rows (at most the pairs' 13) of the stage derivatives' work array, as the work
-    /// array of another method: nothing in them outlives a step.
-    pub fn work_rows(&mut self, rows: usize) -> &mut [f64] {
-        let n = self.next.len();
-        &mut self.k[..rows * n]
     }
 
     /// Steps `point` on until it reaches `target`, never past `limit` (>= `target`): the
@@ -269,7 +266,7 @@ impl EmbeddedRk {
                     if end_derivative {
                         point
                             .derivative
-                            .copy_from_slice(&self.k[stages * n..(stages + 1) * n]);
+                            .copy_from_slice(&held.work()[stages * n..(stages + 1) * n]);
                     } else {
                         point.derivative_known = false;
                     }
@@ -319,10 +316,9 @@ impl EmbeddedRk {
     }
 
     /// One step from `point` to `s_next` into `self.next`, with the stage derivatives in
-    /// `self.k` (the derivative at the end too when `end_derivative`) and the held step's
-    /// scratch rows as work arrays. Returns the error norm, or `None` when the new state,
-    /// its derivative or the error is not finite (checked once: a non-finite stage spreads
-    /// into them).
+    /// rows of the work array (the derivative at the end too when `end_derivative`).
+    /// Returns the error norm, or `None` when the new state, its derivative or the error is
+    /// not finite (checked once: a non-finite stage spreads into them).
     #[allow(clippy::too_many_arguments)]
     fn trial(
         &mut self,
@@ -339,8 +335,9 @@ impl EmbeddedRk {
         let n = x.len();
         let dt = s_next - at;
         let stages = tableau.b.len();
-        let EmbeddedRk { nominals, k, next } = self;
-        let (stage, error3) = held.scratch();
+        let EmbeddedRk { nominals, next } = self;
+        let (k, scratch) = held.work().split_at_mut(STAGE * n);
+        let (stage, error3) = scratch[..2 * n].split_at_mut(n);
         k[..n].copy_from_slice(&point.derivative);
         for i in 1..stages {
             let (done, rest) = k.split_at_mut(i * n);
@@ -397,9 +394,11 @@ impl EmbeddedRk {
     }
 
     /// The polynomial of the step just accepted from `from` to `to` (the state at its start
-    /// in `self.next`, its stage derivatives in `self.k`) into `held`. DOP853's takes three
-    /// more evaluations, whose stages are rows 1 to 4 of the polynomial until its own rows
-    /// replace them; a polynomial that is not finite gives way to the cubic Hermite one.
+    /// in `self.next`, its stage derivatives in the work array) into the work array's last
+    /// rows ([`Held`]). DOP853's takes three more evaluations (their derivatives in rows 13
+    /// to 15, their stage in row 16), and its rows are written state by state, each over
+    /// the stage derivatives of the state it is made of. A polynomial that is not finite
+    /// gives way to the cubic Hermite one.
     fn dense(
         &mut self,
         tableau: &Tableau,
@@ -412,55 +411,70 @@ impl EmbeddedRk {
         let n = point.x.len();
         let dt = to - from;
         let stages = tableau.b.len();
-        held.from = from;
-        held.to = to;
-        held.row_mut(0).copy_from_slice(&self.next);
-        let mut column = [0.0; MAX_DENSE_WEIGHTS];
+        let first = held.first_row() * n;
+        let (old, x) = (&self.next[..], &point.x[..]);
+        let work = held.work();
         match tableau.dense {
             DenseOutput::Powers(p) => {
                 let rows = p[0].len();
+                let (k, polynomial) = work.split_at_mut(first);
+                polynomial[..n].copy_from_slice(old);
+                let mut column = [0.0; MAX_DENSE_WEIGHTS];
                 for j in 0..rows {
                     for (i, row) in p.iter().enumerate() {
                         column[i] = dt * row[j];
                     }
-                    weighted(held.row_mut(j + 1), &column[..p.len()], &self.k);
+                    let out = &mut polynomial[(j + 1) * n..(j + 2) * n];
+                    weighted(out, &column[..p.len()], k);
                 }
                 held.form = Form::Powers { rows };
             }
             DenseOutput::Dop853 { c, a, d } => {
-                // Rows 0 to 3 (the state at the start, then the dense stages' derivatives,
-                // which follow the step's 13 rows of `k` as stage derivatives 13 to 15) and
-                // rows 4 to 7 (the dense stages' stage, then the polynomial's last rows).
-                let k = &self.k[..(stages + 1) * n];
-                let (low, high) = held.rows.split_at_mut(4 * n);
+                let (rows, stage) = work.split_at_mut(DENSE_STAGE * n);
+                let stage = &mut stage[..n];
                 for (e, (c, a)) in c.iter().zip(a).enumerate() {
-                    let (done, rest) = low.split_at_mut((1 + e) * n);
-                    let (old, dense_stages) = done.split_at(n);
-                    let stage = &mut high[..n];
-                    combine_over(stage, old, dt, a, k, dense_stages);
+                    let (done, rest) = rows.split_at_mut((stages + 1 + e) * n);
+                    combine(stage, old, dt, a, done);
                     f(from + c * dt, stage, &mut rest[..n]);
                 }
                 statistics.evaluations += 3;
-                for (r, d) in d.iter().enumerate() {
-                    for (j, w) in d.iter().enumerate() {
-                        column[j] = dt * w;
+                let mut weights = [[0.0; MAX_DENSE_WEIGHTS]; 4];
+                for (scaled, d) in weights.iter_mut().zip(d) {
+                    for (scaled, w) in scaled.iter_mut().zip(d.iter()) {
+                        *scaled = dt * w;
                     }
-                    let out = &mut high[r * n..(r + 1) * n];
-                    weighted_over(out, &column[..d.len()], k, &low[n..]);
                 }
-                let (f_old, f_new) = (&k[..n], &k[stages * n..]);
                 for i in 0..n {
-                    let delta = point.x[i] - low[i];
-                    low[n + i] = delta;
-                    low[2 * n + i] = dt * f_old[i] - delta;
-                    low[3 * n + i] = 2.0 * delta - dt * (f_new[i] + f_old[i]);
+                    let mut k = [0.0; MAX_DENSE_WEIGHTS];
+                    for (j, k) in k.iter_mut().enumerate() {
+                        *k = work[j * n + i];
+                    }
+                    let (f_old, f_new) = (k[0], k[stages]);
+                    let delta = x[i] - old[i];
+                    let mut column = [old[i], delta, dt * f_old - delta, 0.0, 0.0, 0.0, 0.0, 0.0];
+                    column[3] = 2.0 * delta - dt * (f_new + f_old);
+                    for ((value, w), d) in column[4..].iter_mut().zip(&weights).zip(d) {
+                        // As `weighted` sums: the first product, then the others not zero.
+                        *value = w[0] * k[0];
+                        for j in 1..d.len() {
+                            if w[j] != 0.0 {
+                                *value += w[j] * k[j];
+                            }
+                        }
+                    }
+                    for (r, value) in column.into_iter().enumerate() {
+                        work[first + r * n + i] = value;
+                    }
                 }
                 held.form = Form::Alternating;
             }
         }
-        if !all_finite(&held.rows) {
-            let f_old = &self.k[..n];
-            held.hermite(f_old, &point.x, &point.derivative, dt);
+        held.from = from;
+        held.to = to;
+        if !held.is_finite() {
+            let (k, polynomial) = held.parts();
+            hermite(polynomial, old, &k[..n], x, &point.derivative, dt);
+            held.form = Form::Powers { rows: 3 };
         }
     }
 
@@ -483,10 +497,10 @@ impl EmbeddedRk {
         let n = x.len();
         let EmbeddedRk {
             nominals,
-            k,
             next: scale,
         } = self;
-        let (stage, _) = held.scratch();
+        let (k, rest) = held.work().split_at_mut(STAGE * n);
+        let stage = &mut rest[..n];
         for i in 0..n {
             scale[i] = rtol * (nominals[i] + x[i].abs());
         }
@@ -611,40 +625,11 @@ fn weighted(out: &mut [f64], weights: &[f64], k: &[f64]) {
 
 /// `out = x + dt * sum_j weights_j k_j` over the first `weights.len()` rows of `k`.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 fn combine(out: &mut [f64], x: &[f64], dt: f64, weights: &[f64], k: &[f64]) {
     weighted(out, weights, k);
-    offset(out, x, dt);
-}
-
-/// `out = x + dt * out`.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)]
-fn offset(out: &mut [f64], x: &[f64], dt: f64) {
     let x = &x[..out.len()];
     for i in 0..out.len() {
         out[i] = x[i] + dt * out[i];
     }
-}
-
-/// [`weighted`] over the rows of `k` and then those of `more`, as if they followed them:
-/// the same sums in the same order.
-#[allow(clippy::needless_range_loop)]
-fn weighted_over(out: &mut [f64], weights: &[f64], k: &[f64], more: &[f64]) {
-    let n = out.len();
-    let split = (k.len() / n).min(weights.len());
-    weighted(out, &weights[..split], k);
-    for (j, &w) in weights[split..].iter().enumerate() {
-        if w != 0.0 {
-            let row = &more[j * n..j * n + n];
-            for i in 0..n {
-                out[i] += w * row[i];
-            }
-        }
-    }
-}
-
-/// [`combine`] over the rows of `k` and then those of `more`.
-fn combine_over(out: &mut [f64], x: &[f64], dt: f64, weights: &[f64], k: &[f64], more: &[f64]) {
-    weighted_over(out, weights, k, more);
-    offset(out, x, dt);
 }

@@ -183,7 +183,7 @@ impl Integrator {
                 derivative: vec![0.0; n],
                 derivative_known: false,
             },
-            held: Held::new(n),
+            held: Held::new(n, embedded::WORK_ROWS),
             landed: None,
         }
     }
@@ -258,7 +258,7 @@ impl Integrator {
                 self.held.clear();
                 let (from, fixed_step) = (point.at, settings.fixed_step);
                 let (x, derivative) = (&mut point.x, &mut point.derivative);
-                let work = self.embedded.work_rows(Rk4::ROWS);
+                let work = &mut self.held.work()[..Rk4::ROWS * x.len()];
                 let result = Rk4::in_rows(work, x.len()).integrate(
                     f,
                     from,
