@@ -19,7 +19,7 @@
 use num_dual::{Dual2_64, Dual64};
 
 use crate::declaration::{ModelDeclaration, Slot};
-use crate::fmu_state::Fields;
+use crate::fmu_state::{zeros, Fields};
 use crate::model::{Model, Slices};
 use crate::variables::{is_known, Phase};
 
@@ -315,13 +315,11 @@ impl InputPolynomials {
             f.reals("input derivatives", &mut self.arrays[..count]);
             return;
         }
-        for i in 0..count {
-            let mut value = 0.0;
-            f.real("input derivatives", &mut value);
-            if value.to_bits() != 0 || !self.arrays.is_empty() {
-                self.allocated()[i] = value;
+        zeros(f, "input derivatives", count, |start, piece| {
+            if !self.arrays.is_empty() || piece.iter().any(|v| v.to_bits() != 0) {
+                self.allocated()[start..start + piece.len()].copy_from_slice(piece);
             }
-        }
+        });
     }
 
     /// The `order`-th time derivative (1 or 2) of input `i` (the arrays are allocated if

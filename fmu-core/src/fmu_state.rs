@@ -135,6 +135,27 @@ pub trait Fields {
     }
 }
 
+/// Zeros written in pieces of a buffer on the stack by [`zeros`].
+const ZEROS_PIECE: usize = 32;
+
+/// `count` reals that the instance does not hold, as fields of an FMU state: zeros (in
+/// pieces of a buffer on the stack); `read(start, piece)` is given what a pass read (zeros
+/// when it wrote them).
+pub fn zeros(
+    f: &mut impl Fields,
+    name: &'static str,
+    count: usize,
+    mut read: impl FnMut(usize, &[f64]),
+) {
+    let mut buffer = [0.0; ZEROS_PIECE];
+    for start in (0..count).step_by(ZEROS_PIECE) {
+        let piece = &mut buffer[..(count - start).min(ZEROS_PIECE)];
+        piece.fill(0.0);
+        f.reals(name, piece);
+        read(start, piece);
+    }
+}
+
 /// Counts the payload's bytes.
 #[derive(Default)]
 pub struct Measure(pub usize);

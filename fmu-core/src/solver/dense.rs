@@ -6,7 +6,7 @@
 //! `θ` and `1 - θ`.
 
 use super::all_finite;
-use crate::fmu_state::Fields;
+use crate::fmu_state::{zeros, Fields};
 
 /// The form of the polynomial the held step keeps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -55,6 +55,8 @@ pub struct Held {
     /// the steps ([`Held::work`]): a held step ends where the next step starts, so no time
     /// a step is taken for needs it.
     work: Vec<f64>,
+    /// Where the polynomial starts in `work`.
+    first: usize,
     n: usize,
 }
 
@@ -67,6 +69,7 @@ impl Held {
             from: 0.0,
             to: 0.0,
             work: vec![0.0; rows * n],
+            first: (rows - MAX_ROWS) * n,
             n,
         }
     }
@@ -80,26 +83,25 @@ impl Held {
         self.form != Form::None && self.from <= s && s <= self.to
     }
 
-    /// The whole work array, while no step is held; its row `first_row()` on is the
+    /// The whole work array, while no step is held; from [`Held::first`] on it is the
     /// polynomial the caller then makes (and sets `form`, `from` and `to` of).
     pub fn work(&mut self) -> &mut [f64] {
         debug_assert!(self.form == Form::None);
         &mut self.work
     }
 
-    /// The work row where the polynomial's row 0 is.
-    pub fn first_row(&self) -> usize {
-        self.work.len() / self.n.max(1) - MAX_ROWS
+    /// Where the polynomial's row 0 starts in the work array.
+    pub fn first(&self) -> usize {
+        self.first
     }
 
     /// The polynomial's `MAX_ROWS` rows.
     fn rows(&self) -> &[f64] {
-        &self.work[self.first_row() * self.n..]
+        &self.work[self.first..]
     }
 
     fn rows_mut(&mut self) -> &mut [f64] {
-        let first = self.first_row() * self.n;
-        &mut self.work[first..]
+        &mut self.work[self.first..]
     }
 
     /// Whether the rows of the polynomial's form are all finite.
@@ -141,21 +143,22 @@ impl Held {
 
     /// The work rows before the polynomial's, and the polynomial's rows.
     pub fn parts(&mut self) -> (&mut [f64], &mut [f64]) {
-        let first = self.first_row() * self.n;
-        self.work.split_at_mut(first)
+        self.work.split_at_mut(self.first)
     }
 
-    /// The held step as fields of an FMU state. Without one, its rows are zeros: they hold
-    /// what the last steps worked with (a failed trial may have left a non-finite value),
-    /// which no FMU state carries.
+    /// The held step as fields of an FMU state. Without one, the polynomial's rows are
+    /// zeros: the instance's hold what the last steps worked with (a failed trial may have
+    /// left a non-finite value there), which no FMU state carries, and a state read into it
+    /// leaves them be.
     pub fn fields(&mut self, f: &mut impl Fields) {
-        if self.form == Form::None {
-            self.rows_mut().fill(0.0);
-        }
         f.member("held step form", &mut self.form, &Form::ALL);
         f.real("held step start", &mut self.from);
         f.real("held step end", &mut self.to);
-        f.reals("held step polynomial", self.rows_mut());
+        if self.form == Form::None {
+            zeros(f, "held step polynomial", MAX_ROWS * self.n, |_, _| {});
+        } else {
+            f.reals("held step polynomial", self.rows_mut());
+        }
     }
 }
 
@@ -181,7 +184,9 @@ mod tests {
     fn the_forms_evaluate_their_polynomials_and_the_hermite_one_its_end_points() {
         // Two work rows before the polynomial's eight.
         let mut held = Held::new(1, MAX_ROWS + 2);
-        assert_eq!(held.first_row(), 2);
+        assert_eq!(held.first(), 2);
+        // No states (a controller): nothing anywhere.
+        assert_eq!(Held::new(0, MAX_ROWS + 2).first(), 0);
         held.work()[..2].copy_from_slice(&[f64::NAN, f64::NAN]);
         held.from = 1.0;
         held.to = 3.0;

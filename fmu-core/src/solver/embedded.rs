@@ -411,7 +411,7 @@ impl EmbeddedRk {
         let n = point.x.len();
         let dt = to - from;
         let stages = tableau.b.len();
-        let first = held.first_row() * n;
+        let first = held.first();
         let (old, x) = (&self.next[..], &point.x[..]);
         let work = held.work();
         match tableau.dense {
