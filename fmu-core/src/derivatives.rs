@@ -19,7 +19,7 @@
 use num_dual::{Dual2_64, Dual64};
 
 use crate::declaration::{ModelDeclaration, Slot};
-use crate::fmu_state::{zeros, Fields};
+use crate::fmu_state::Fields;
 use crate::model::{Model, Slices};
 use crate::variables::{is_known, Phase};
 
@@ -315,11 +315,12 @@ impl InputPolynomials {
             f.reals("input derivatives", &mut self.arrays[..count]);
             return;
         }
-        zeros(f, "input derivatives", count, |start, piece| {
+        let mut read = |start: usize, piece: &[f64]| {
             if !self.arrays.is_empty() || piece.iter().any(|v| v.to_bits() != 0) {
                 self.allocated()[start..start + piece.len()].copy_from_slice(piece);
             }
-        });
+        };
+        f.zeros("input derivatives", count, Some(&mut read));
     }
 
     /// The `order`-th time derivative (1 or 2) of input `i` (the arrays are allocated if

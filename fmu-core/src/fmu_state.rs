@@ -126,6 +126,19 @@ pub trait Fields {
         *value = code == 1;
     }
 
+    /// `count` reals that are zero, for values the instance does not hold (a held step's
+    /// rows without one, input derivatives never set): a writing pass writes zeros; a
+    /// reading one gives `read(start, values)` what it read, in pieces (a checking pass,
+    /// which writes nothing, zeros).
+    fn zeros(
+        &mut self,
+        name: &'static str,
+        count: usize,
+        read: Option<&mut dyn FnMut(usize, &[f64])>,
+    ) {
+        zeros_in_pieces(self, name, count, read);
+    }
+
     fn optional_real(&mut self, name: &'static str, value: &mut Option<f64>) {
         let mut defined = value.is_some();
         let mut real = value.unwrap_or(0.0);
@@ -135,24 +148,24 @@ pub trait Fields {
     }
 }
 
-/// Zeros written in pieces of a buffer on the stack by [`zeros`].
-const ZEROS_PIECE: usize = 32;
+/// The pieces [`Fields::zeros`] reads in by default (a buffer on the stack).
+const ZEROS_PIECE: usize = 8;
 
-/// `count` reals that the instance does not hold, as fields of an FMU state: zeros (in
-/// pieces of a buffer on the stack); `read(start, piece)` is given what a pass read (zeros
-/// when it wrote them).
-pub fn zeros(
-    f: &mut impl Fields,
+/// [`Fields::zeros`] as every pass but the writer and the counter takes it: piece by piece.
+fn zeros_in_pieces<F: Fields + ?Sized>(
+    f: &mut F,
     name: &'static str,
     count: usize,
-    mut read: impl FnMut(usize, &[f64]),
+    mut read: Option<&mut dyn FnMut(usize, &[f64])>,
 ) {
     let mut buffer = [0.0; ZEROS_PIECE];
     for start in (0..count).step_by(ZEROS_PIECE) {
         let piece = &mut buffer[..(count - start).min(ZEROS_PIECE)];
         piece.fill(0.0);
         f.reals(name, piece);
-        read(start, piece);
+        if let Some(read) = read.as_mut() {
+            read(start, piece);
+        }
     }
 }
 
@@ -176,6 +189,10 @@ impl Fields for Measure {
     #[inline(always)]
     fn reals(&mut self, _: &'static str, values: &mut [f64]) {
         self.0 += 8 * values.len();
+    }
+    #[inline(always)]
+    fn zeros(&mut self, _: &'static str, count: usize, _: Option<&mut dyn FnMut(usize, &[f64])>) {
+        self.0 += 8 * count;
     }
 }
 
@@ -205,6 +222,11 @@ impl Fields for Writer<'_> {
         for value in values {
             self.0.extend_from_slice(&value.to_le_bytes());
         }
+    }
+    /// All at once: +0.0 is eight zero bytes.
+    #[inline]
+    fn zeros(&mut self, _: &'static str, count: usize, _: Option<&mut dyn FnMut(usize, &[f64])>) {
+        self.0.resize(self.0.len() + 8 * count, 0);
     }
 }
 
@@ -307,6 +329,19 @@ impl Fields for OwnReader<'_> {
             let mut word = [0; 8];
             word.copy_from_slice(bytes);
             *value = f64::from_le_bytes(word);
+        }
+    }
+    /// Skipped when no one needs them.
+    #[inline]
+    fn zeros(
+        &mut self,
+        name: &'static str,
+        count: usize,
+        read: Option<&mut dyn FnMut(usize, &[f64])>,
+    ) {
+        match read {
+            None => self.position += 8 * count,
+            read => zeros_in_pieces(self, name, count, read),
         }
     }
 }

@@ -6,7 +6,7 @@
 //! `θ` and `1 - θ`.
 
 use super::all_finite;
-use crate::fmu_state::{zeros, Fields};
+use crate::fmu_state::Fields;
 
 /// The form of the polynomial the held step keeps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -155,7 +155,7 @@ impl Held {
         f.real("held step start", &mut self.from);
         f.real("held step end", &mut self.to);
         if self.form == Form::None {
-            zeros(f, "held step polynomial", MAX_ROWS * self.n, |_, _| {});
+            f.zeros("held step polynomial", MAX_ROWS * self.n, None);
         } else {
             f.reals("held step polynomial", self.rows_mut());
         }
