@@ -273,6 +273,9 @@ pub struct InputPolynomials {
     /// derivatives are then all zero.
     arrays: Box<[f64]>,
     inputs: usize,
+    /// Whether every derivative is zero (the inputs are constant over a step), kept by every
+    /// function that writes them, so that a step asks without a scan.
+    constant: bool,
 }
 
 /// The arrays of [`InputPolynomials`].
@@ -283,6 +286,7 @@ impl InputPolynomials {
         InputPolynomials {
             arrays: Box::default(),
             inputs,
+            constant: true,
         }
     }
 
@@ -306,29 +310,46 @@ impl InputPolynomials {
         [&arrays[..n], &arrays[n..2 * n]]
     }
 
-    /// Every input's first time derivative, then every input's second (what
-    /// `fmi2SetRealInputDerivatives` sets), as fields of an FMU state: zeros while none was
-    /// set, and the arrays are allocated when a state read has one that is not (+0.0).
-    pub fn fields(&mut self, f: &mut impl Fields) {
-        let count = MAX_DERIVATIVE_ORDER * self.inputs();
-        if !self.arrays.is_empty() {
-            f.reals("input derivatives", &mut self.arrays[..count]);
-            return;
-        }
-        let mut read = |start: usize, piece: &[f64]| {
-            if !self.arrays.is_empty() || piece.iter().any(|v| v.to_bits() != 0) {
-                self.allocated()[start..start + piece.len()].copy_from_slice(piece);
-            }
-        };
-        f.zeros("input derivatives", count, Some(&mut read));
+    /// Every input's first time derivative, then every input's second (none before the
+    /// arrays are allocated).
+    fn derivatives_mut(&mut self) -> &mut [f64] {
+        let n = self.inputs();
+        self.arrays
+            .get_mut(..MAX_DERIVATIVE_ORDER * n)
+            .unwrap_or_default()
     }
 
-    /// The `order`-th time derivative (1 or 2) of input `i` (the arrays are allocated if
-    /// they are not yet).
-    pub fn derivative_mut(&mut self, order: usize, i: usize) -> Option<&mut f64> {
+    /// Every input's first time derivative, then every input's second, as the field of an
+    /// FMU state (read or restored): zeros while none was set, and the arrays are allocated
+    /// when a state read has one that is not (+0.0).
+    pub fn fields(&mut self, f: &mut impl Fields) {
+        let count = MAX_DERIVATIVE_ORDER * self.inputs();
+        if self.arrays.is_empty() {
+            let mut read = |start: usize, piece: &[f64]| {
+                if !self.arrays.is_empty() || piece.iter().any(|v| v.to_bits() != 0) {
+                    self.allocated()[start..start + piece.len()].copy_from_slice(piece);
+                }
+            };
+            f.zeros("input derivatives", count, Some(&mut read));
+        } else {
+            f.reals("input derivatives", self.derivatives_mut());
+        }
+        self.constant = self.derivatives_mut().iter().all(|d| *d == 0.0);
+    }
+
+    /// Sets the `order`-th time derivative (1 or 2) of input `i` (what
+    /// `fmi2SetRealInputDerivatives` sets); whether that changed it (bitwise), `None` for
+    /// no such derivative.
+    pub fn set_derivative(&mut self, order: usize, i: usize, value: f64) -> Option<bool> {
         let n = self.inputs();
-        (i < n && (1..=MAX_DERIVATIVE_ORDER).contains(&order))
-            .then(|| &mut self.allocated()[(order - 1) * n + i])
+        if !(i < n && (1..=MAX_DERIVATIVE_ORDER).contains(&order)) {
+            return None;
+        }
+        let known = &mut self.allocated()[(order - 1) * n + i];
+        let changed = known.to_bits() != value.to_bits();
+        *known = value;
+        self.constant = self.derivatives_mut().iter().all(|d| *d == 0.0);
+        Some(changed)
     }
 
     /// The five arrays, in the order of the field's description.
@@ -343,18 +364,14 @@ impl InputPolynomials {
 
     /// Back to constant inputs.
     pub fn clear(&mut self) {
-        let n = self.inputs();
-        if let Some(derivatives) = self.arrays.get_mut(..MAX_DERIVATIVE_ORDER * n) {
-            derivatives.fill(0.0);
-        }
+        self.derivatives_mut().fill(0.0);
+        self.constant = true;
     }
 
     /// Whether no input derivative is set: the inputs are constant over a step.
+    #[inline]
     pub fn is_constant(&self) -> bool {
-        let n = self.inputs();
-        self.arrays
-            .get(..MAX_DERIVATIVE_ORDER * n)
-            .is_none_or(|derivatives| derivatives.iter().all(|d| *d == 0.0))
+        self.constant
     }
 
     /// The inputs `s` seconds after the expansion point, where they are `values`.
@@ -370,10 +387,10 @@ impl InputPolynomials {
     }
 
     /// Remembers the inputs at the start of a step, for [`InputPolynomials::undo_step`]
-    /// (nothing to remember while no derivative was ever set: the step leaves them as they
-    /// are).
+    /// (nothing to remember while they are constant: no step moves them).
+    #[inline]
     pub fn begin_step(&mut self, values: &[f64]) {
-        if self.arrays.is_empty() {
+        if self.constant {
             return;
         }
         let [first, _, _, start_values, start_first] = self.all_mut();
@@ -383,7 +400,7 @@ impl InputPolynomials {
 
     /// Back to the inputs at the start of the step (a step that is not kept).
     pub fn undo_step(&mut self, values: &mut [f64]) {
-        if self.arrays.is_empty() {
+        if self.constant {
             return;
         }
         let [first, _, _, start_values, start_first] = self.all_mut();
@@ -476,21 +493,31 @@ mod tests {
     fn input_polynomials_extrapolate_and_move_their_expansion_point_along() {
         let mut polynomials = InputPolynomials::new(2);
         let mut values = [1.0, -2.0];
+        assert!(polynomials.is_constant());
         assert_eq!(polynomials.evaluate(&values, 0.5), [1.0, -2.0]);
         // Nothing allocated until a derivative is set.
-        assert!(polynomials.arrays.is_empty() && polynomials.is_constant());
-        *polynomials.derivative_mut(1, 0).unwrap() = 2.0;
-        *polynomials.derivative_mut(2, 1).unwrap() = 4.0;
+        assert!(polynomials.arrays.is_empty());
+        assert_eq!(polynomials.set_derivative(1, 0, 2.0), Some(true));
+        assert!(!polynomials.is_constant());
+        assert_eq!(polynomials.set_derivative(2, 1, 4.0), Some(true));
+        assert_eq!(polynomials.set_derivative(2, 1, 4.0), Some(false));
         assert_eq!(polynomials.evaluate(&values, 0.5), [2.0, -1.5]);
         polynomials.advance(&mut values, 0.5);
         assert_eq!(values, [2.0, -1.5]);
-        assert_eq!(polynomials.derivatives()[0], [2.0, 2.0]);
-        assert_eq!(polynomials.derivative_mut(2, 1).copied(), Some(4.0));
-        assert_eq!(polynomials.derivative_mut(3, 1), None);
-        assert_eq!(polynomials.derivative_mut(1, 2), None);
+        assert_eq!(polynomials.derivatives(), [[2.0, 2.0], [0.0, 4.0]]);
+        assert_eq!(polynomials.set_derivative(3, 1, 1.0), None);
+        assert_eq!(polynomials.set_derivative(1, 2, 1.0), None);
         // The same parabola about the new point: u(1) = -2 + 2 * 1^2 = 0.
         assert_eq!(polynomials.evaluate(&values, 0.5)[1], 0.0);
+        // Back to zero one by one: constant again.
+        for (order, i) in [(1, 0), (1, 1), (2, 1)] {
+            assert!(!polynomials.is_constant());
+            polynomials.set_derivative(order, i, 0.0);
+        }
+        assert!(polynomials.is_constant());
+        polynomials.set_derivative(1, 0, 1.0);
         polynomials.clear();
+        assert!(polynomials.is_constant());
         assert_eq!(polynomials.evaluate(&values, 3.0), values);
     }
 
