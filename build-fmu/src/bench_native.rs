@@ -7,7 +7,7 @@
 //! evaluations, with the inputs unchanged and in a closed loop that sets every input before
 //! each step; issue 11 item 3: at most 25 % in the closed loop) and the lifecycle calls (FMU
 //! state get + set, fmi2GetReal/fmi2SetReal per value against the fixture getting and setting
-//! as many values per call, run next to each model, fmi2Instantiate + fmi2FreeInstance,
+//! as many values per call, run next to each model in 3 rounds, fmi2Instantiate + fmi2FreeInstance,
 //! resident memory of the first and of each further instance, `.so` size). Goals (issue 11 item 4, issue 10 item 4): state get + set at most
 //! 100 ns, fmi2GetReal at most 2x the fixture per value, instantiate + free under 2 us, the
 //! first instance under 64 KiB, each further one at most 4 KiB. A benchmark: it asserts
@@ -137,6 +137,18 @@ impl Figures {
         self.0.get(key).copied().unwrap_or(f64::NAN)
     }
 
+    /// Each figure's median over `runs`.
+    fn median(runs: &[Figures]) -> Figures {
+        let keys = runs.iter().flat_map(|run| run.0.keys()).cloned();
+        Figures(
+            keys.map(|key| {
+                let value = median(runs.iter().map(|run| run.get(&key)).collect());
+                (key, value)
+            })
+            .collect(),
+        )
+    }
+
     /// `value` with `decimals`, "-" for what the host did not measure (negative).
     fn show(&self, key: &str, decimals: usize) -> String {
         match self.get(key) {
@@ -146,6 +158,19 @@ impl Figures {
     }
 }
 
+/// Rounds of each model's runs, the fixture's next to each (the machine's speed changes
+/// between processes): figures are medians of the rounds, ratios medians of the rounds'.
+const ROUNDS: usize = 3;
+
+/// The figures compared with the fixture's, as [`Row::ratios`] holds them.
+const RATIOS: [&str; 2] = ["get_real_ns", "set_real_ns"];
+
+/// The median of `values` (NaN for none).
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values.get(values.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
 /// One line of the tables: an FMU's figures, the fixture's with as many values per call
 /// (`None` for the fixture itself), how many values a call gets and sets, the library's
 /// size and the bare evaluation of its equations.
@@ -153,6 +178,9 @@ struct Row {
     name: &'static str,
     figures: Figures,
     floor: Option<Figures>,
+    /// Of fmi2GetReal and fmi2SetReal per value: the median of the rounds' ratios to the
+    /// fixture.
+    ratios: [f64; 2],
     counts: (usize, usize),
     size: Option<u64>,
     bare: Option<Bare>,
@@ -164,11 +192,13 @@ impl Row {
         let Some(floor) = &self.floor else {
             return "1.0x".to_string();
         };
-        let (ours, theirs) = (self.figures.get(key), floor.get(key));
-        if ours > 0.0 && theirs > 0.0 {
-            format!("{:.1}x ({theirs:.1})", ours / theirs)
-        } else {
-            "-".to_string()
+        let ratio = RATIOS
+            .iter()
+            .position(|k| *k == key)
+            .map_or(f64::NAN, |i| self.ratios[i]);
+        match floor.get(key) {
+            theirs if ratio > 0.0 && theirs > 0.0 => format!("{ratio:.1}x ({theirs:.1})"),
+            _ => "-".to_string(),
         }
     }
 }
@@ -274,20 +304,32 @@ pub fn run(
             .collect();
         // The fixture getting and setting as many values per call, run next to the plant.
         let (fixture_outputs, fixture_inputs) = euler_value_references(outputs.len(), inputs.len());
-        let floor = run_host(
-            &host,
-            &fixture_library,
-            EULER_GUID,
-            &fixture_outputs,
-            &fixture_inputs,
-        )?;
-        let figures = run_host(
-            &host,
-            &library,
-            &guid,
-            &value_references(outputs.iter().copied()),
-            &value_references(inputs.iter().copied()),
-        )?;
+        let (mut floors, mut runs) = (Vec::new(), Vec::new());
+        for _ in 0..ROUNDS {
+            floors.push(run_host(
+                &host,
+                &fixture_library,
+                EULER_GUID,
+                &fixture_outputs,
+                &fixture_inputs,
+            )?);
+            runs.push(run_host(
+                &host,
+                &library,
+                &guid,
+                &value_references(outputs.iter().copied()),
+                &value_references(inputs.iter().copied()),
+            )?);
+        }
+        let ratios = RATIOS.map(|key| {
+            median(
+                runs.iter()
+                    .zip(&floors)
+                    .map(|(run, floor)| run.get(key) / floor.get(key))
+                    .collect(),
+            )
+        });
+        let (figures, floor) = (Figures::median(&runs), Figures::median(&floors));
         let size = std::fs::metadata(&library)
             .map_err(|e| format!("{}: {e}", library.display()))?
             .len();
@@ -295,6 +337,7 @@ pub fn run(
             name: model.name(),
             figures,
             floor: Some(floor),
+            ratios,
             counts: (outputs.len(), inputs.len()),
             size: Some(size),
             bare: bare.get(model.name()).copied(),
@@ -304,6 +347,7 @@ pub fn run(
         name: "C fixture (forward Euler)",
         figures: fixture,
         floor: None,
+        ratios: [1.0; 2],
         counts: (2, 1),
         size: std::fs::metadata(&fixture_library).map(|m| m.len()).ok(),
         bare: None,
@@ -373,7 +417,25 @@ pub fn run(
 
 #[cfg(test)]
 mod tests {
-    use super::runtime_share;
+    use super::{median, runtime_share, Figures};
+
+    #[test]
+    fn a_rows_figures_are_each_figures_median_over_the_rounds() {
+        let run = |get: f64, set: f64| {
+            Figures(
+                [("get_real_ns", get), ("set_real_ns", set)]
+                    .map(|(k, v)| (k.to_string(), v))
+                    .into(),
+            )
+        };
+        let runs = [run(3.0, 9.0), run(1.0, 7.0), run(2.0, 8.0)];
+        let both = Figures::median(&runs);
+        assert_eq!(
+            (both.get("get_real_ns"), both.get("set_real_ns")),
+            (2.0, 8.0)
+        );
+        assert!(median(Vec::new()).is_nan());
+    }
 
     #[test]
     fn the_runtime_share_is_the_step_beyond_its_evaluations() {
