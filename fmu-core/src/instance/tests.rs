@@ -674,6 +674,7 @@ impl crate::model::Variables for WithArrays {
         arrays: &[crate::declaration::Array::new("y", "y1", &[2], "")],
         ..<DrivenPendulum as crate::model::Variables>::DECLARATION
     };
+    const NOMINALS: &'static [f64] = <DrivenPendulum as crate::model::Variables>::NOMINALS;
     type Parameters<T: Copy> = <DrivenPendulum as crate::model::Variables>::Parameters<T>;
     type Inputs<T: Copy> = <DrivenPendulum as crate::model::Variables>::Inputs<T>;
     type States<T: Copy> = <DrivenPendulum as crate::model::Variables>::States<T>;
