@@ -269,8 +269,10 @@ pub struct InputPolynomials {
     /// Five arrays with one element per input, one after the other in one allocation: the
     /// first and the second time derivatives, the inputs at the time last evaluated (a work
     /// array), and the values and first derivatives at the start of the current step, to
-    /// return to.
-    arrays: Vec<f64>,
+    /// return to. Empty until an input derivative is set (most hosts never set one): the
+    /// derivatives are then all zero.
+    arrays: Box<[f64]>,
+    inputs: usize,
     /// Whether every derivative is zero (the inputs are constant over a step), kept by every
     /// function that writes them, so that a step asks without a scan.
     constant: bool,
@@ -282,32 +284,56 @@ const ARRAYS: usize = 5;
 impl InputPolynomials {
     pub fn new(inputs: usize) -> InputPolynomials {
         InputPolynomials {
-            arrays: vec![0.0; ARRAYS * inputs],
+            arrays: Box::default(),
+            inputs,
             constant: true,
         }
     }
 
     fn inputs(&self) -> usize {
-        self.arrays.len() / ARRAYS
+        self.inputs
+    }
+
+    /// The arrays, allocated (all zero) by the first call that needs them.
+    fn allocated(&mut self) -> &mut [f64] {
+        if self.arrays.is_empty() {
+            self.arrays = vec![0.0; ARRAYS * self.inputs].into_boxed_slice();
+        }
+        &mut self.arrays
     }
 
     /// The first and second time derivatives of the inputs: `[first, second][k - 1][i]` is
-    /// the k-th time derivative of input i.
-    pub fn derivatives(&self) -> [&[f64]; MAX_DERIVATIVE_ORDER] {
+    /// the k-th time derivative of input i (the arrays are allocated if they are not yet).
+    pub fn derivatives(&mut self) -> [&[f64]; MAX_DERIVATIVE_ORDER] {
         let n = self.inputs();
-        [&self.arrays[..n], &self.arrays[n..2 * n]]
+        let arrays = self.allocated();
+        [&arrays[..n], &arrays[n..2 * n]]
     }
 
-    /// Every input's first time derivative, then every input's second.
+    /// Every input's first time derivative, then every input's second (none before the
+    /// arrays are allocated).
     fn derivatives_mut(&mut self) -> &mut [f64] {
         let n = self.inputs();
-        &mut self.arrays[..MAX_DERIVATIVE_ORDER * n]
+        self.arrays
+            .get_mut(..MAX_DERIVATIVE_ORDER * n)
+            .unwrap_or_default()
     }
 
     /// Every input's first time derivative, then every input's second, as the field of an
-    /// FMU state (read or restored).
+    /// FMU state (read or restored): zeros while none was set, and the arrays are allocated
+    /// when a state read has one that is not (+0.0).
     pub fn fields(&mut self, f: &mut impl Fields) {
-        f.reals("input derivatives", self.derivatives_mut());
+        let count = MAX_DERIVATIVE_ORDER * self.inputs();
+        if self.arrays.is_empty() {
+            let mut read = |start: usize, piece: &[f64]| {
+                if !self.arrays.is_empty() || piece.iter().any(|v| v.to_bits() != 0) {
+                    self.allocated()[start..start + piece.len()].copy_from_slice(piece);
+                }
+            };
+            f.zeros("input derivatives", count, Some(&mut read));
+        } else {
+            f.reals("input derivatives", self.derivatives_mut());
+        }
         self.constant = self.derivatives_mut().iter().all(|d| *d == 0.0);
     }
 
@@ -319,7 +345,7 @@ impl InputPolynomials {
         if !(i < n && (1..=MAX_DERIVATIVE_ORDER).contains(&order)) {
             return None;
         }
-        let known = &mut self.arrays[(order - 1) * n + i];
+        let known = &mut self.allocated()[(order - 1) * n + i];
         let changed = known.to_bits() != value.to_bits();
         *known = value;
         self.constant = self.derivatives_mut().iter().all(|d| *d == 0.0);
@@ -469,6 +495,8 @@ mod tests {
         let mut values = [1.0, -2.0];
         assert!(polynomials.is_constant());
         assert_eq!(polynomials.evaluate(&values, 0.5), [1.0, -2.0]);
+        // Nothing allocated until a derivative is set.
+        assert!(polynomials.arrays.is_empty());
         assert_eq!(polynomials.set_derivative(1, 0, 2.0), Some(true));
         assert!(!polynomials.is_constant());
         assert_eq!(polynomials.set_derivative(2, 1, 4.0), Some(true));

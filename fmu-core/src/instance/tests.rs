@@ -590,7 +590,10 @@ fn setting_a_value_to_what_it_is_restarts_nothing_and_a_change_restarts_where_th
         .iter()
         .map(|s| s.nominal)
         .collect();
-    fresh.integrator = crate::solver::Integrator::new(&nominals);
+    // The model's table of nominals is the declaration's.
+    let table = <DrivenPendulum as crate::model::Variables>::NOMINALS;
+    assert_eq!(table, nominals);
+    fresh.integrator = crate::solver::Integrator::new(table);
     fresh.integrator.restore(carried);
     fresh.values.inputs[0] = -0.9;
     assert_eq!((fresh.time, &fresh.values.states), (at, &states));
@@ -671,6 +674,7 @@ impl crate::model::Variables for WithArrays {
         arrays: &[crate::declaration::Array::new("y", "y1", &[2], "")],
         ..<DrivenPendulum as crate::model::Variables>::DECLARATION
     };
+    const NOMINALS: &'static [f64] = <DrivenPendulum as crate::model::Variables>::NOMINALS;
     type Parameters<T: Copy> = <DrivenPendulum as crate::model::Variables>::Parameters<T>;
     type Inputs<T: Copy> = <DrivenPendulum as crate::model::Variables>::Inputs<T>;
     type States<T: Copy> = <DrivenPendulum as crate::model::Variables>::States<T>;

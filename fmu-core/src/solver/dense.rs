@@ -5,7 +5,7 @@
 //! `θ = (s - from) / (to - from)`, and DOP853's polynomial of degree 7 in nested powers of
 //! `θ` and `1 - θ`.
 
-use super::StateCount;
+use super::{all_finite, StateCount};
 use crate::fmu_state::Fields;
 
 /// The form of the polynomial the held step keeps.
@@ -33,24 +33,43 @@ impl Form {
 /// The most coefficient rows of any form, `y0` included (DOP853's 8).
 pub const MAX_ROWS: usize = 8;
 
+impl Form {
+    /// The coefficient rows of the form, `y0` included (none without a held step).
+    fn rows(self) -> usize {
+        match self {
+            Form::None => 0,
+            Form::Powers { rows } => rows + 1,
+            Form::Alternating => MAX_ROWS,
+        }
+    }
+}
+
 /// The polynomial of the last accepted step from `from` to `to` (offsets from the origin of
-/// time), or none.
+/// time), or none, in the last rows of the integrator's one work array.
 pub struct Held {
     pub form: Form,
     pub from: f64,
     pub to: f64,
-    /// `MAX_ROWS` rows of `n`: row 0 is the state at `from`.
-    pub rows: Vec<f64>,
+    /// Rows of `n`: the polynomial is the last `MAX_ROWS` (its row 0 the state at `from`);
+    /// the others, and the polynomial's own while no step is held, are the work arrays of
+    /// the steps ([`Held::work`]): a held step ends where the next step starts, so no time
+    /// a step is taken for needs it.
+    work: Vec<f64>,
+    /// Where the polynomial starts in `work`.
+    first: usize,
     n: usize,
 }
 
 impl Held {
-    pub fn new(n: usize) -> Held {
+    /// A held step of `n` states in a work array of `rows` rows (at least `MAX_ROWS`).
+    pub fn new(n: usize, rows: usize) -> Held {
+        assert!(rows >= MAX_ROWS, "the polynomial takes {MAX_ROWS} rows");
         Held {
             form: Form::None,
             from: 0.0,
             to: 0.0,
-            rows: vec![0.0; MAX_ROWS * n],
+            work: vec![0.0; rows * n],
+            first: (rows - MAX_ROWS) * n,
             n,
         }
     }
@@ -64,9 +83,30 @@ impl Held {
         self.form != Form::None && self.from <= s && s <= self.to
     }
 
-    /// Row `i` (0 is the state at `from`).
-    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
-        &mut self.rows[i * self.n..(i + 1) * self.n]
+    /// The whole work array, while no step is held; from [`Held::first`] on it is the
+    /// polynomial the caller then makes (and sets `form`, `from` and `to` of).
+    pub fn work(&mut self) -> &mut [f64] {
+        debug_assert!(self.form == Form::None);
+        &mut self.work
+    }
+
+    /// Where the polynomial's row 0 starts in the work array.
+    pub fn first(&self) -> usize {
+        self.first
+    }
+
+    /// The polynomial's `MAX_ROWS` rows.
+    fn rows(&self) -> &[f64] {
+        &self.work[self.first..]
+    }
+
+    fn rows_mut(&mut self) -> &mut [f64] {
+        &mut self.work[self.first..]
+    }
+
+    /// Whether the rows of the polynomial's form are all finite.
+    pub fn is_finite(&self) -> bool {
+        all_finite(&self.rows()[..self.form.rows() * self.n])
     }
 
     /// The state at `s` into `out`; `S` counts the states (index loops of a known length).
@@ -76,7 +116,7 @@ impl Held {
         let n = S::of(self.n);
         let out = &mut out[..n];
         let theta = (s - self.from) / (self.to - self.from);
-        let rows = &self.rows[..MAX_ROWS * n];
+        let rows = &self.work[self.first..self.first + MAX_ROWS * n];
         let row = |i: usize| &rows[i * n..(i + 1) * n];
         match self.form {
             Form::None => {}
@@ -107,25 +147,38 @@ impl Held {
         }
     }
 
-    /// The cubic Hermite polynomial through `(y0, f0)` and `(y1, f1)` over a step `dt`: the
-    /// fallback when a method's own polynomial is not finite.
-    pub fn hermite(&mut self, y0: &[f64], f0: &[f64], y1: &[f64], f1: &[f64], dt: f64) {
-        self.form = Form::Powers { rows: 3 };
-        self.row_mut(0).copy_from_slice(y0);
-        for i in 0..self.n {
-            let delta = y1[i] - y0[i];
-            self.rows[self.n + i] = dt * f0[i];
-            self.rows[2 * self.n + i] = 3.0 * delta - dt * (2.0 * f0[i] + f1[i]);
-            self.rows[3 * self.n + i] = dt * (f0[i] + f1[i]) - 2.0 * delta;
-        }
+    /// The work rows before the polynomial's, and the polynomial's rows.
+    pub fn parts(&mut self) -> (&mut [f64], &mut [f64]) {
+        self.work.split_at_mut(self.first)
     }
 
-    /// The held step as fields of an FMU state.
+    /// The held step as fields of an FMU state. Without one, the polynomial's rows are
+    /// zeros: the instance's hold what the last steps worked with (a failed trial may have
+    /// left a non-finite value there), which no FMU state carries, and a state read into it
+    /// leaves them be.
     pub fn fields(&mut self, f: &mut impl Fields) {
         f.member("held step form", &mut self.form, &Form::ALL);
         f.real("held step start", &mut self.from);
         f.real("held step end", &mut self.to);
-        f.reals("held step polynomial", &mut self.rows);
+        if self.form == Form::None {
+            f.zeros("held step polynomial", MAX_ROWS * self.n, None);
+        } else {
+            f.reals("held step polynomial", self.rows_mut());
+        }
+    }
+}
+
+/// The cubic Hermite polynomial through `(y0, f0)` and `(y1, f1)` over a step `dt` into the
+/// first four `rows` (the form `Powers { rows: 3 }`): the fallback when a method's own
+/// polynomial is not finite.
+pub fn hermite(rows: &mut [f64], y0: &[f64], f0: &[f64], y1: &[f64], f1: &[f64], dt: f64) {
+    let n = y0.len();
+    rows[..n].copy_from_slice(y0);
+    for i in 0..n {
+        let delta = y1[i] - y0[i];
+        rows[n + i] = dt * f0[i];
+        rows[2 * n + i] = 3.0 * delta - dt * (2.0 * f0[i] + f1[i]);
+        rows[3 * n + i] = dt * (f0[i] + f1[i]) - 2.0 * delta;
     }
 }
 
@@ -136,17 +189,26 @@ mod tests {
 
     #[test]
     fn the_forms_evaluate_their_polynomials_and_the_hermite_one_its_end_points() {
-        let mut held = Held::new(1);
+        // Two work rows before the polynomial's eight.
+        let mut held = Held::new(1, MAX_ROWS + 2);
+        assert_eq!(held.first(), 2);
+        // No states (a controller): nothing anywhere.
+        assert_eq!(Held::new(0, MAX_ROWS + 2).first(), 0);
+        held.work()[..2].copy_from_slice(&[f64::NAN, f64::NAN]);
         held.from = 1.0;
         held.to = 3.0;
         held.form = Form::Powers { rows: 2 };
-        held.rows[..3].copy_from_slice(&[1.0, 2.0, 3.0]);
+        held.rows_mut()[..3].copy_from_slice(&[1.0, 2.0, 3.0]);
+        held.rows_mut()[3] = f64::INFINITY;
+        // Only the form's rows count.
+        assert!(held.is_finite());
         let mut out = [0.0];
         held.evaluate::<AnyCount>(2.0, &mut out);
         // θ = 0.5: 1 + 0.5 (2 + 0.5 * 3).
         assert_eq!(out, [2.75]);
         held.form = Form::Alternating;
-        held.rows
+        assert!(!held.is_finite());
+        held.rows_mut()
             .copy_from_slice(&[1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
         held.evaluate::<AnyCount>(2.0, &mut out);
         // 1 + θ (1 + (1-θ) θ (1-θ) θ (1-θ) θ) at θ = 0.5.
@@ -154,7 +216,8 @@ mod tests {
         // y = t^3 on [0, 2]: the Hermite cubic is exact.
         held.from = 0.0;
         held.to = 2.0;
-        held.hermite(&[0.0], &[0.0], &[8.0], &[12.0], 2.0);
+        hermite(held.parts().1, &[0.0], &[0.0], &[8.0], &[12.0], 2.0);
+        held.form = Form::Powers { rows: 3 };
         for s in [0.0, 0.5, 1.3, 2.0] {
             held.evaluate::<AnyCount>(s, &mut out);
             assert!((out[0] - s * s * s).abs() < 1e-14, "{s}: {out:?}");

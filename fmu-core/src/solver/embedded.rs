@@ -21,7 +21,7 @@
 //! - Finiteness is checked once per trial step, on the new state, its derivative and the
 //!   error (a non-finite stage spreads into them); the error norm divides once per state.
 
-use super::dense::{Form, Held};
+use super::dense::{hermite, Form, Held};
 use super::{all_finite, bs3, dop853, dopri5, StateCount, PAIR_COUNT};
 use super::{Carried, Point, Rhs, SolverFailure, Statistics, MAX_INTERNAL_STEPS};
 
@@ -97,21 +97,28 @@ const GROWTH_BOUND: [f64; 9] = {
     }
     bound
 };
-/// Rows of stage derivatives: DOP853's 12 stages, the end derivative and its 3 dense stages.
-const MAX_ROWS: usize = 16;
+/// Rows of stage derivatives: DOP853's 12 stages and the end derivative.
+const MAX_ROWS: usize = 13;
+/// The most stage derivatives a polynomial weighs: DOP853's 16 (its 3 dense stages too).
+const MAX_DENSE_WEIGHTS: usize = 16;
+/// The work row of a trial's stage; DOP853's second error accumulator is the next.
+const STAGE: usize = MAX_ROWS;
+/// The work row of the stage of DOP853's dense stages, whose derivatives follow the step's
+/// stage derivatives in rows 13 to 15 (as the polynomial's rows `d` weigh them).
+const DENSE_STAGE: usize = MAX_DENSE_WEIGHTS;
+/// Rows of the integrator's work array ([`Held`]'s): the stage derivatives, then the rows
+/// above; the held polynomial is the last 8 (from row 9), written over the stage
+/// derivatives as they are used up.
+pub const WORK_ROWS: usize = DENSE_STAGE + 1;
 
-/// Work arrays of the embedded pairs.
+/// The work arrays of the embedded pairs besides the integrator's one work array, which
+/// holds their stage derivatives (rows 0 to 12 of the current trial step: row 0 is the
+/// derivative at its start, row `s` the one at its end) and scratch rows ([`WORK_ROWS`]).
 pub struct EmbeddedRk {
-    nominals: Vec<f64>,
-    /// `MAX_ROWS` rows of stage derivatives of the current trial step (row 0 is the
-    /// derivative at its start, row `s` the one at its end).
-    k: Vec<f64>,
-    stage: Vec<f64>,
+    /// The states' nominal values (the model's table).
+    nominals: &'static [f64],
+    /// The new state of a trial step; once accepted, the state at the step's start.
     next: Vec<f64>,
-    /// The state at the start of the last accepted step, when it has a polynomial.
-    old: Vec<f64>,
-    /// A second accumulator of the error estimate (DOP853's 3rd-order one).
-    error3: Vec<f64>,
 }
 
 impl Tableau {
@@ -154,23 +161,12 @@ impl Tableau {
 }
 
 impl EmbeddedRk {
-    pub fn new(nominals: &[f64]) -> EmbeddedRk {
+    pub fn new(nominals: &'static [f64]) -> EmbeddedRk {
         let n = nominals.len();
         EmbeddedRk {
-            nominals: nominals.to_vec(),
-            k: vec![0.0; MAX_ROWS * n],
-            stage: vec![0.0; n],
+            nominals,
             next: vec![0.0; n],
-            old: vec![0.0; n],
-            error3: vec![0.0; n],
         }
-    }
-
-    /// `rows` rows (at most the pairs' 16) of the stage derivatives' work array, as the work
-    /// array of another method: nothing in them outlives a step.
-    pub fn work_rows(&mut self, rows: usize) -> &mut [f64] {
-        let n = self.stage.len();
-        &mut self.k[..rows * n]
     }
 
     /// Steps `point` on until it reaches `target`, never past `limit` (>= `target`): the
@@ -194,6 +190,9 @@ impl EmbeddedRk {
         held: &mut Held,
     ) -> Result<(), SolverFailure> {
         let n = S::of(point.x.len());
+        // The held step ends at the point (none answers a time past it): its rows are the
+        // steps' work arrays until the last step's polynomial replaces them.
+        held.clear();
         if pairs.iter().any(|&m| carried.next_step[m] <= 0.0) {
             self.initial_step::<S>(
                 pairs,
@@ -203,6 +202,7 @@ impl EmbeddedRk {
                 target - point.at,
                 carried,
                 statistics,
+                held,
             );
         }
         let landing = limit == target;
@@ -253,7 +253,16 @@ impl EmbeddedRk {
             // stages unrolled, its zero weights gone).
             macro_rules! trial_of {
                 ($tableau:expr) => {
-                    self.trial::<S>($tableau, rtol, f, span, end_derivative, point, statistics)
+                    self.trial::<S>(
+                        $tableau,
+                        rtol,
+                        f,
+                        span,
+                        end_derivative,
+                        point,
+                        statistics,
+                        held,
+                    )
                 };
             }
             let trial = match pair {
@@ -269,7 +278,7 @@ impl EmbeddedRk {
                     // First same as last: the end derivative starts the next step.
                     if end_derivative {
                         point.derivative[..n]
-                            .copy_from_slice(&self.k[stages * n..(stages + 1) * n]);
+                            .copy_from_slice(&held.work()[stages * n..(stages + 1) * n]);
                     } else {
                         point.derivative_known = false;
                     }
@@ -298,7 +307,6 @@ impl EmbeddedRk {
                     if s_next >= target {
                         held.clear();
                         if s_next > target {
-                            std::mem::swap(&mut self.old, &mut self.next);
                             self.dense::<S>(tableau, f, (at, s_next), point, statistics, held);
                         }
                         return Ok(());
@@ -321,9 +329,9 @@ impl EmbeddedRk {
     }
 
     /// One step from `point` to `s_next` into `self.next`, with the stage derivatives in
-    /// `self.k` (the derivative at the end too when `end_derivative`). Returns the error
-    /// norm, or `None` when the new state, its derivative or the error is not finite
-    /// (checked once: a non-finite stage spreads into them).
+    /// rows of the work array (the derivative at the end too when `end_derivative`).
+    /// Returns the error norm, or `None` when the new state, its derivative or the error is
+    /// not finite (checked once: a non-finite stage spreads into them).
     #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     #[inline(always)]
     fn trial<S: StateCount>(
@@ -335,26 +343,16 @@ impl EmbeddedRk {
         end_derivative: bool,
         point: &Point,
         statistics: &mut Statistics,
+        held: &mut Held,
     ) -> Option<f64> {
         let n = S::of(point.x.len());
         let x = &point.x[..n];
         let dt = s_next - at;
         let stages = tableau.b.len();
-        let EmbeddedRk {
-            nominals,
-            k,
-            stage,
-            next,
-            error3,
-            ..
-        } = self;
-        let (nominals, stage, next, error3) = (
-            &nominals[..n],
-            &mut stage[..n],
-            &mut next[..n],
-            &mut error3[..n],
-        );
-        let k = &mut k[..MAX_ROWS * n];
+        let EmbeddedRk { nominals, next } = self;
+        let (k, scratch) = held.work().split_at_mut(STAGE * n);
+        let (stage, error3) = scratch[..2 * n].split_at_mut(n);
+        let (nominals, next) = (&nominals[..n], &mut next[..n]);
         k[..n].copy_from_slice(&point.derivative[..n]);
         for i in 1..stages {
             let (done, rest) = k.split_at_mut(i * n);
@@ -418,8 +416,11 @@ impl EmbeddedRk {
     }
 
     /// The polynomial of the step just accepted from `from` to `to` (the state at its start
-    /// in `self.old`, its stage derivatives in `self.k`) into `held`. DOP853's takes three
-    /// more evaluations; a polynomial that is not finite gives way to the cubic Hermite one.
+    /// in `self.next`, its stage derivatives in the work array) into the work array's last
+    /// rows ([`Held`]). DOP853's takes three more evaluations (their derivatives in rows 13
+    /// to 15, their stage in row 16), and its rows are written state by state, each over
+    /// the stage derivatives of the state it is made of. A polynomial that is not finite
+    /// gives way to the cubic Hermite one.
     #[inline(always)]
     fn dense<S: StateCount>(
         &mut self,
@@ -433,48 +434,70 @@ impl EmbeddedRk {
         let n = S::of(point.x.len());
         let dt = to - from;
         let stages = tableau.b.len();
-        held.from = from;
-        held.to = to;
-        held.row_mut(0).copy_from_slice(&self.old);
-        let mut column = [0.0; MAX_ROWS];
+        let first = held.first();
+        let (old, x) = (&self.next[..n], &point.x[..n]);
+        let work = held.work();
         match tableau.dense {
             DenseOutput::Powers(p) => {
                 let rows = p[0].len();
+                let (k, polynomial) = work.split_at_mut(first);
+                polynomial[..n].copy_from_slice(old);
+                let mut column = [0.0; MAX_DENSE_WEIGHTS];
                 for j in 0..rows {
                     for (i, row) in p.iter().enumerate() {
                         column[i] = dt * row[j];
                     }
-                    weighted(held.row_mut(j + 1), &column[..p.len()], &self.k);
+                    let out = &mut polynomial[(j + 1) * n..(j + 2) * n];
+                    weighted(out, &column[..p.len()], k);
                 }
                 held.form = Form::Powers { rows };
             }
             DenseOutput::Dop853 { c, a, d } => {
+                let (rows, stage) = work.split_at_mut(DENSE_STAGE * n);
+                let stage = &mut stage[..n];
                 for (e, (c, a)) in c.iter().zip(a).enumerate() {
-                    let row = stages + 1 + e;
-                    let (done, rest) = self.k.split_at_mut(row * n);
-                    combine(&mut self.stage, &self.old, dt, a, done);
-                    f(from + c * dt, &self.stage, &mut rest[..n]);
+                    let (done, rest) = rows.split_at_mut((stages + 1 + e) * n);
+                    combine(stage, old, dt, a, done);
+                    f(from + c * dt, stage, &mut rest[..n]);
                 }
                 statistics.evaluations += 3;
-                let (f_old, f_new) = (&self.k[..n], &self.k[stages * n..(stages + 1) * n]);
-                for i in 0..n {
-                    let delta = point.x[i] - self.old[i];
-                    held.rows[n + i] = delta;
-                    held.rows[2 * n + i] = dt * f_old[i] - delta;
-                    held.rows[3 * n + i] = 2.0 * delta - dt * (f_new[i] + f_old[i]);
-                }
-                for (r, d) in d.iter().enumerate() {
-                    for (j, w) in d.iter().enumerate() {
-                        column[j] = dt * w;
+                let mut weights = [[0.0; MAX_DENSE_WEIGHTS]; 4];
+                for (scaled, d) in weights.iter_mut().zip(d) {
+                    for (scaled, w) in scaled.iter_mut().zip(d.iter()) {
+                        *scaled = dt * w;
                     }
-                    weighted(held.row_mut(4 + r), &column[..d.len()], &self.k);
+                }
+                for i in 0..n {
+                    let mut k = [0.0; MAX_DENSE_WEIGHTS];
+                    for (j, k) in k.iter_mut().enumerate() {
+                        *k = work[j * n + i];
+                    }
+                    let (f_old, f_new) = (k[0], k[stages]);
+                    let delta = x[i] - old[i];
+                    let mut column = [old[i], delta, dt * f_old - delta, 0.0, 0.0, 0.0, 0.0, 0.0];
+                    column[3] = 2.0 * delta - dt * (f_new + f_old);
+                    for ((value, w), d) in column[4..].iter_mut().zip(&weights).zip(d) {
+                        // As `weighted` sums: the first product, then the others not zero.
+                        *value = w[0] * k[0];
+                        for j in 1..d.len() {
+                            if w[j] != 0.0 {
+                                *value += w[j] * k[j];
+                            }
+                        }
+                    }
+                    for (r, value) in column.into_iter().enumerate() {
+                        work[first + r * n + i] = value;
+                    }
                 }
                 held.form = Form::Alternating;
             }
         }
-        if !all_finite(&held.rows) {
-            let f_old = &self.k[..n];
-            held.hermite(&self.old, f_old, &point.x, &point.derivative, dt);
+        held.from = from;
+        held.to = to;
+        if !held.is_finite() {
+            let (k, polynomial) = held.parts();
+            hermite(polynomial, old, &k[..n], x, &point.derivative[..n], dt);
+            held.form = Form::Powers { rows: 3 };
         }
     }
 
@@ -491,16 +514,16 @@ impl EmbeddedRk {
         h: f64,
         carried: &mut Carried,
         statistics: &mut Statistics,
+        held: &mut Held,
     ) {
         let n = S::of(point.x.len());
         let (x, f0) = (&point.x[..n], &point.derivative[..n]);
         let EmbeddedRk {
             nominals,
-            k,
-            stage,
             next: scale,
-            ..
         } = self;
+        let (k, rest) = held.work().split_at_mut(STAGE * n);
+        let stage = &mut rest[..n];
         for i in 0..n {
             scale[i] = rtol * (nominals[i] + x[i].abs());
         }

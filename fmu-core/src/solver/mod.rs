@@ -192,8 +192,8 @@ pub struct Integrator {
 }
 
 impl Integrator {
-    /// An integrator for states with these nominal values.
-    pub fn new(nominals: &[f64]) -> Integrator {
+    /// An integrator for states with these nominal values (a model's table, not copied).
+    pub fn new(nominals: &'static [f64]) -> Integrator {
         let n = nominals.len();
         Integrator {
             embedded: EmbeddedRk::new(nominals),
@@ -207,7 +207,7 @@ impl Integrator {
                 derivative: vec![0.0; n],
                 derivative_known: false,
             },
-            held: Held::new(n),
+            held: Held::new(n, embedded::WORK_ROWS),
             landed: None,
         }
     }
@@ -288,7 +288,7 @@ impl Integrator {
                 self.held.clear();
                 let (from, fixed_step) = (point.at, settings.fixed_step);
                 let (x, derivative) = (&mut point.x, &mut point.derivative);
-                let work = self.embedded.work_rows(Rk4::ROWS);
+                let work = &mut self.held.work()[..Rk4::ROWS * x.len()];
                 let result = Rk4::in_rows(work, x.len()).integrate(
                     f,
                     from,
