@@ -809,7 +809,6 @@ impl<M: Model> Instance<M> {
         Ok(Status::Ok)
     }
 
-    /// Sets every value or none: all are checked before the first is written.
     /// fmi2SetReal's fast path, the common case of a host's loop: inputs (in the lookup
     /// table) whose values obey their rules, in a state in which inputs may be set (the
     /// caller checked: [`FastPath::WriteInputs`]). The same all-or-nothing check and the same
@@ -818,10 +817,52 @@ impl<M: Model> Instance<M> {
     /// `set_real` then answers.
     #[inline(always)]
     pub fn write_inputs(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+        self.write_input_values(vrs.iter().copied().zip(values.iter().copied()))
+    }
+
+    /// fmi3SetFloat64's fast path: [`Instance::write_inputs`] for FMI 3.0's value references,
+    /// where an array's stands for its elements ([`crate::arrays`]), `values` exactly as many
+    /// as they have; `false`, with nothing written, for anything else (then
+    /// [`Instance::set_real`] through the full call answers, which also refuses another
+    /// element of an array, a wrong count and `time`).
+    #[inline(always)]
+    pub fn write_elements(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+        let lookup = Compiled::<M>::LOOKUP;
+        let mut count = 0;
+        for &vr in vrs {
+            let Some(elements) = lookup.fmi3_elements(vr) else {
+                return false;
+            };
+            count += elements;
+        }
+        match count {
+            // No array among them: FMI 2.0's value references.
+            _ if count == vrs.len() && count == values.len() => self.write_inputs(vrs, values),
+            _ if count == values.len() => self.write_array_elements(vrs, values),
+            _ => false,
+        }
+    }
+
+    /// [`Instance::write_elements`] with an array among `vrs` (out of line: the models'
+    /// inputs are scalars).
+    #[inline(never)]
+    fn write_array_elements(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+        let lookup = Compiled::<M>::LOOKUP;
+        let elements = |vr: u32| vr..vr + lookup.fmi3_elements(vr).unwrap_or(0) as u32;
+        let scalars = vrs.iter().flat_map(|&vr| elements(vr));
+        self.write_input_values(scalars.zip(values.iter().copied()))
+    }
+
+    /// The fast setters' writes: every value reference an input and every value within its
+    /// rule, then all written (a value set to what it already is changes nothing); else
+    /// `false` and nothing written.
+    #[inline(always)]
+    fn write_input_values(&mut self, pairs: impl Iterator<Item = (u32, f64)> + Clone) -> bool {
+        let lookup = Compiled::<M>::LOOKUP;
         let inputs = M::DECLARATION.inputs;
         let n = self.values.inputs.len();
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let Some((Column::Input, i)) = Compiled::<M>::LOOKUP.entry(vr) else {
+        for (vr, value) in pairs.clone() {
+            let Some((Column::Input, i)) = lookup.entry(vr) else {
                 return false;
             };
             let accepted = i < n
@@ -833,8 +874,8 @@ impl<M: Model> Instance<M> {
             }
         }
         let mut changed = false;
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let Some((_, i)) = Compiled::<M>::LOOKUP.entry(vr) else {
+        for (vr, value) in pairs {
+            let Some((_, i)) = lookup.entry(vr) else {
                 continue;
             };
             if let Some(slot) = self.values.inputs.get_mut(i) {
@@ -849,6 +890,7 @@ impl<M: Model> Instance<M> {
         true
     }
 
+    /// Sets every value or none: all are checked before the first is written.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         let decl = &M::DECLARATION;
         for (&vr, &value) in vrs.iter().zip(values) {

@@ -7,6 +7,8 @@
 //!   follows), y1 = x0 + x1.
 //! - [`DrivenPendulum`]: nonlinear equations with every kind of dependency, for exact
 //!   derivatives: x1' = x2, x2' = -k sin(x1) - c x2 + u; y1 = x1^2 x2 + u^3, y2 = k x2.
+//! - [`TwoInputs`]: two inputs as one FMI 3.0 array `u` (`u1`, and `u2` >= 0), for the
+//!   setters of arrays: x' = -k x + u1 + u2, y = x.
 
 use crate::declaration::{Rule, State};
 use crate::model::{Differentiable, Model, Scalar};
@@ -17,6 +19,7 @@ use crate::{Documentation, Experiment, Output, Real};
 
 pub use driven_pendulum::DrivenPendulum;
 pub use toy::Toy;
+pub use two_inputs::TwoInputs;
 
 const TEST_EXPERIMENT: Experiment = Experiment {
     start_time: 0.0,
@@ -135,6 +138,55 @@ pub mod driven_pendulum {
         fn outputs<T: Scalar>(p: &Parameters<T>, u: &Inputs<T>, x: &States<T>, y: &mut Outputs<T>) {
             y.y1 = x.x1 * x.x1 * x.x2 + u.u * u.u * u.u;
             y.y2 = p.k * x.x2;
+        }
+    }
+}
+
+pub mod two_inputs {
+    use super::*;
+
+    /// See the module documentation.
+    pub struct TwoInputs;
+
+    crate::declare_model! {
+        TwoInputs {
+            description: "",
+            parameters: {
+                k: Real::new(PER_SECOND, 1.0, Rule::Positive, ""),
+            },
+            inputs: {
+                u1: Real::new(PER_SECOND, 0.0, Rule::Finite, ""),
+                u2: Real::new(PER_SECOND, 0.0, Rule::NonNegative, ""),
+            },
+            states: {
+                x: State::exact(DIMENSIONLESS, 1.0, ""),
+            },
+            outputs: {
+                y: Output::calculated(DIMENSIONLESS, ""),
+            },
+            arrays: &[crate::declaration::Array::new("u", "u1", &[2], "")],
+            default_experiment: TEST_EXPERIMENT,
+            documentation: NO_DOCUMENTATION,
+        }
+    }
+
+    impl Model for TwoInputs {
+        fn derivatives<T: Differentiable>(
+            p: &Parameters<T>,
+            u: &Inputs<T>,
+            x: &States<T>,
+            dx: &mut States<T>,
+        ) {
+            dx.x = -p.k * x.x + u.u1 + u.u2;
+        }
+
+        fn outputs<T: Scalar>(
+            _p: &Parameters<T>,
+            _u: &Inputs<T>,
+            x: &States<T>,
+            y: &mut Outputs<T>,
+        ) {
+            y.y = x.x;
         }
     }
 }

@@ -80,36 +80,40 @@ unsafe fn other_component<'a, M: Model>(
     }
 }
 
-/// Whether a call on `c` is to write its `logFmiCall` line: `c` is an instance of `M` with
-/// that category on (anything else is refused by the call itself, without this line).
+/// Whether a call on `c` runs its body at once: `c` is an instance of `M` with the
+/// `logFmiCall` category off. Anything else (that category on, NULL, any other pointer)
+/// takes the export macros' out-of-line path, [`log_call`] then the body, which refuses what
+/// is no instance of `M`. The body, inlined after this test, finds its own test of the
+/// pointer's mark already made.
 ///
 /// # Safety
 /// `c` is NULL or a pointer the host got from an `fmi2Instantiate`.
 #[inline(always)]
-pub unsafe fn logs_calls<M: Model>(c: fmi2Component) -> bool {
+pub unsafe fn unlogged<M: Model>(c: fmi2Component) -> bool {
     if c.is_null() {
         return false;
     }
     match Marked::<Instance<M>>::of_owner(c, Owners::<M>::COMPONENT) {
-        Some(component) => component.value.logger.is_enabled(Category::FmiCall),
+        Some(component) => !component.value.logger.is_enabled(Category::FmiCall),
         None => false,
     }
 }
 
-/// Writes `line`, the `logFmiCall` line of a call on `c` with its arguments, when that
-/// category is on (the export macros call it out of line, after [`logs_calls`]).
+/// Writes `line()`, the `logFmiCall` line of a call on `c` with its arguments, when `c` is
+/// an instance of `M` with that category on (the export macros call it out of line, when
+/// [`unlogged`] is false).
 ///
 /// # Safety
 /// `c` is NULL or a pointer the host got from an `fmi2Instantiate`.
-pub unsafe fn log_call<M: Model>(c: fmi2Component, line: &str) {
+pub unsafe fn log_call<M: Model>(c: fmi2Component, line: impl FnOnce() -> String) {
     if c.is_null() {
         return;
     }
     if let Some(component) = Marked::<Instance<M>>::of_owner(c, Owners::<M>::COMPONENT) {
-        component
-            .value
-            .logger
-            .log(Status::Ok, Category::FmiCall, line);
+        let logger = &component.value.logger;
+        if logger.is_enabled(Category::FmiCall) {
+            logger.log(Status::Ok, Category::FmiCall, &line());
+        }
     }
 }
 

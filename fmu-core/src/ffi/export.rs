@@ -1,6 +1,6 @@
 //! [`export_fmi2!`](crate::export_fmi2): the 44 `extern "C"` functions of one model, written
 //! from the table of [`crate::fmi2_api`]. Each logs the call with its arguments under
-//! `logFmiCall` (when that category is on, out of line) and forwards to the generic function
+//! `logFmiCall` (when that category is on, out of line: `ffi::unlogged`) and forwards to the generic function
 //! of the same arguments in [`crate::ffi`].
 
 /// Writes the 44 C entry points of FMI 2.0 for `$model`, a type implementing [`crate::Model`].
@@ -45,20 +45,21 @@ macro_rules! __fmi2_entry_points {
         $($(
             #[no_mangle]
             pub unsafe extern "C" fn $iname(c: fmi2Component $(, $iarg: $ity)*) -> $iret {
-                /// The call with its `logFmiCall` line first, out of line: the common call
-                /// (that category off) makes no call before its body's. `extern "C"`, so
-                /// that it cannot unwind: the entry point then jumps to it (a tail call)
-                /// rather than keep a frame and a landing pad for it.
+                /// The call with its `logFmiCall` line first when that category is on, and
+                /// the call on anything but an instance of this model (which the body
+                /// refuses), out of line: the common call makes no call before its body's.
+                /// `extern "C"`, so that it cannot unwind: the entry point then jumps to it
+                /// (a tail call) rather than keep a frame and a landing pad for it.
                 #[cold]
                 #[inline(never)]
                 unsafe extern "C" fn logged(c: fmi2Component $(, $iarg: $ity)*) -> $iret {
-                    $crate::ffi::log_call::<$model>(c, &format!(
+                    $crate::ffi::log_call::<$model>(c, || format!(
                         concat!(stringify!($iname), "(c = {:?}", $(", ", stringify!($iarg), " = {:?}",)* ")"),
                         c $(, $iarg)*
                     ));
                     $crate::ffi::$ibody::<$model>(c $(, $iarg)*)
                 }
-                if $crate::ffi::logs_calls::<$model>(c) {
+                if !$crate::ffi::unlogged::<$model>(c) {
                     return logged(c $(, $iarg)*);
                 }
                 $crate::ffi::$ibody::<$model>(c $(, $iarg)*)

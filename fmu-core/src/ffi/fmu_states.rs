@@ -27,11 +27,32 @@ fn new_fmu_state<M: Model>(inst: &mut Instance<M>, state: InMemory) -> fmi2FMUst
 /// # Safety
 /// `state` is NULL, from an fmi2GetFMUstate or fmi2DeSerializeFMUstate, or points to at
 /// least 8 readable bytes.
+#[inline(always)]
 unsafe fn fmu_state_of<'a, M: Model>(
     state: fmi2FMUstate,
     function: impl ApiFunction,
 ) -> FmiResult<&'a mut FmuState> {
     let owner = Owners::<M>::FMU_STATE;
+    // The common case inline, the refusal with its reason out of line.
+    if !state.is_null() {
+        if let Some(state) = Marked::of_owner(state, owner) {
+            return Ok(state);
+        }
+    }
+    refused_fmu_state(state, function, owner)
+}
+
+/// [`fmu_state_of`] for anything but an FMU state of the model: why not.
+///
+/// # Safety
+/// As [`fmu_state_of`].
+#[cold]
+#[inline(never)]
+unsafe fn refused_fmu_state<'a>(
+    state: fmi2FMUstate,
+    function: impl ApiFunction,
+    owner: crate::marking::Owner,
+) -> FmiResult<&'a mut FmuState> {
     Marked::from_raw(state, owner).map_err(|refusal| {
         FmiError::error(format!(
             "{}: FMUstate is {}",

@@ -27,7 +27,7 @@ mod model_exchange;
 pub(crate) mod partials;
 pub(crate) mod values;
 
-pub use boundary::{log_call, logs_calls, Component, MAX_VALUE_REFERENCES};
+pub use boundary::{log_call, unlogged, Component, MAX_VALUE_REFERENCES};
 pub use co_simulation::*;
 pub use fmu_states::*;
 pub use lifecycle::*;

@@ -69,13 +69,13 @@ macro_rules! __fmi3_entry_points {
                 #[cold]
                 #[inline(never)]
                 unsafe extern "C" fn logged(instance: fmi3Instance $(, $iarg: $ity)*) -> $iret {
-                    $crate::ffi::log_call::<$model>(instance, &format!(
+                    $crate::ffi::log_call::<$model>(instance, || format!(
                         concat!(stringify!($iname), "(instance = {:?}", $(", ", stringify!($iarg), " = {:?}",)* ")"),
                         instance $(, $iarg)*
                     ));
                     $crate::ffi3::$ibody::<$model>(instance $(, $iarg)*)
                 }
-                if $crate::ffi::logs_calls::<$model>(instance) {
+                if !$crate::ffi::unlogged::<$model>(instance) {
                     return logged(instance $(, $iarg)*);
                 }
                 $crate::ffi3::$ibody::<$model>(instance $(, $iarg)*)

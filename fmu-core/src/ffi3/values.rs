@@ -75,7 +75,36 @@ unsafe extern "C" fn get_float64_checked<M: Model>(
 
 /// # Safety
 /// FMI 3.0 pointer rules.
+#[inline(always)]
 pub unsafe fn set_float64<M: Model>(
+    instance: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: size_t,
+    values: *const fmi3Float64,
+    n_values: size_t,
+) -> fmi3Status {
+    // fmi2SetReal's fast path (`crate::ffi::values::set_real`), an array's value reference
+    // standing for its elements: inputs within their rules written, else the full call.
+    let arrays = host_arrays(n, vr, values) && n_values <= MAX_VALUE_REFERENCES;
+    fast_or_full::<M>(
+        instance,
+        (FastPath::WriteInputs, Standard::Fmi3),
+        arrays,
+        |inst| {
+            let vrs = std::slice::from_raw_parts(vr, n);
+            inst.write_elements(vrs, std::slice::from_raw_parts(values, n_values))
+        },
+        || set_float64_checked::<M>(instance, vr, n, values, n_values),
+    )
+}
+
+/// [`set_float64`] with every check (out of line; `extern "C"`, so that the fast path jumps
+/// to it).
+///
+/// # Safety
+/// FMI 3.0 pointer rules.
+#[inline(never)]
+unsafe extern "C" fn set_float64_checked<M: Model>(
     instance: fmi3Instance,
     vr: *const fmi3ValueReference,
     n: size_t,

@@ -924,3 +924,79 @@ fn a_discarded_step_leaves_fmi2_in_step_failed_and_fmi3_as_before_the_call() {
         }
     }
 }
+
+/// fmi3SetFloat64's fast path ([`Instance::write_elements`]) writes what the full setter
+/// writes for FMI 3.0's value references, an array's standing for its elements (bitwise, and
+/// restarting exactly where it restarts), or declines with nothing written where the full
+/// call refuses: another element of an array, a count that is not the elements', a value
+/// against its rule, a parameter, a state, `time`, no variable.
+#[test]
+fn the_fmi3_setters_fast_path_writes_arrays_as_the_full_setter_does_or_declines() {
+    use crate::test_model::TwoInputs;
+    const U: u32 = 1; // the array u: u1 (1), u2 (2)
+    let decl = &<TwoInputs as crate::model::Variables>::DECLARATION;
+    decl.check().unwrap();
+    let start = || {
+        let mut inst =
+            new_instance::<TwoInputs>(Interface::CoSimulation).for_standard(Standard::Fmi3);
+        inst.setup_experiment(None, 0.0, None).unwrap();
+        inst.enter_initialization_mode().unwrap();
+        inst.exit_initialization_mode().unwrap();
+        inst
+    };
+    // The full call: the elements of FMI 3.0's value references, then the FMI 2.0 setter.
+    let full_set = |inst: &mut Instance<TwoInputs>, vrs: &[u32], values: &[f64]| {
+        let count = ("nValues", values.len());
+        let scalars = crate::arrays::element_references(decl, "fmi3SetFloat64", vrs, count)?;
+        if scalars.contains(&crate::description::TIME_VALUE_REFERENCE) {
+            return Err(FmiError::error("time"));
+        }
+        inst.set_real(&scalars, values)
+    };
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let (mut fast, mut full) = (start(), start());
+    let values = [
+        [0.5, 1.0],
+        [0.5, 1.0],
+        [-2.0, 0.0],
+        [-2.0, 0.25],
+        [-2.0, 0.25],
+    ];
+    for (k, values) in values.iter().enumerate() {
+        // The array, then (k = 4) the same values as two scalars of FMI 2.0's numbering.
+        let vrs: &[u32] = if k < 4 { &[U] } else { &[] };
+        let fast_written = if k < 4 {
+            fast.write_elements(vrs, values)
+        } else {
+            fast.write_inputs(&[1, 2], values)
+        };
+        assert!(fast_written, "step {k}");
+        full_set(&mut full, &[U], values).unwrap();
+        assert_eq!(fast.computed_valid, full.computed_valid, "step {k}");
+        assert_eq!(fast.computed_valid, k == 1 || k == 4, "step {k}: restarts");
+        assert_eq!(fast.integrator.lands(), full.integrator.lands(), "step {k}");
+        assert_eq!(bits(&fast.values.inputs), bits(values), "step {k}");
+        assert_eq!(bits(&fast.values.inputs), bits(&full.values.inputs));
+        fast.do_step(fast.time, 1e-3).unwrap();
+        full.do_step(full.time, 1e-3).unwrap();
+        assert_eq!(bits(&fast.values.states), bits(&full.values.states));
+    }
+    let time = crate::description::TIME_VALUE_REFERENCE;
+    let before = fast.values.clone();
+    for (vrs, values, why) in [
+        (&[2][..], &[1.0][..], "u2 is u[2]: not an FMI 3.0 variable"),
+        (&[U], &[1.0], "one value for two elements"),
+        (&[U], &[1.0, 2.0, 3.0], "three values for two elements"),
+        (&[U], &[1.0, -1.0], "u2 must be >= 0"),
+        (&[U], &[f64::NAN, 1.0], "not finite"),
+        (&[0, U], &[2.0, 1.0, 1.0], "a parameter"),
+        (&[3], &[0.1], "a state"),
+        (&[U, time], &[1.0, 1.0, 0.0], "time"),
+        (&[999], &[0.0], "no variable"),
+    ] {
+        assert!(!fast.write_elements(vrs, values), "{why}");
+        assert_eq!(fast.values, before, "{why}: nothing written");
+        assert!(full_set(&mut fast, vrs, values).is_err(), "{why}: refused");
+        assert_eq!(fast.values, before, "{why}: nothing written");
+    }
+}
