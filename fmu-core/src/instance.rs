@@ -587,19 +587,11 @@ impl<M: Model> Instance<M> {
         }
         // One value (a controller's output) without the loop's counter and constants.
         if let ([vr], [value]) = (vrs, &mut *out) {
-            let Some(read) = self.read_real(*vr) else {
-                return false;
-            };
-            *value = read;
-            return true;
+            return self.read_real(*vr, value);
         }
-        for (&vr, value) in vrs.iter().zip(out.iter_mut()) {
-            let Some(read) = self.read_real(vr) else {
-                return false;
-            };
-            *value = read;
-        }
-        true
+        vrs.iter()
+            .zip(out.iter_mut())
+            .all(|(&vr, value)| self.read_real(vr, value))
     }
 
     /// fmi3GetFloat64's fast path: [`Instance::read_reals`] for FMI 3.0's value references,
@@ -633,19 +625,11 @@ impl<M: Model> Instance<M> {
     #[inline(always)]
     fn read_reals_from(&self, first: u32, out: &mut [f64]) -> bool {
         if let [value] = out {
-            let Some(read) = self.read_real(first) else {
-                return false;
-            };
-            *value = read;
-            return true;
+            return self.read_real(first, value);
         }
-        for (vr, value) in (first..).zip(out) {
-            let Some(read) = self.read_real(vr) else {
-                return false;
-            };
-            *value = read;
-        }
-        true
+        (first..)
+            .zip(out)
+            .all(|(vr, value)| self.read_real(vr, value))
     }
 
     /// Whether the derivatives and outputs are up to date (a getter's fast path reads only
@@ -656,15 +640,31 @@ impl<M: Model> Instance<M> {
         u16::from_le_bytes([self.computed_valid as u8, self.derivatives_valid as u8]) == 0x0101
     }
 
-    /// The value of the model variable `vr` when it is in the lookup table and finite (the
-    /// fast paths' one read), with no floating-point arithmetic.
+    /// The value of the model variable `vr` into `out` when it is in the lookup table and
+    /// finite (the fast paths' one read; `false` for anything else), with no floating-point
+    /// arithmetic: its bits are loaded, tested and stored.
     #[inline(always)]
-    fn read_real(&self, vr: u32) -> Option<f64> {
-        let (column, i) = Compiled::<M>::LOOKUP.entry(vr)?;
+    fn read_real(&self, vr: u32, out: &mut f64) -> bool {
+        let Some((column, i)) = Compiled::<M>::LOOKUP.entry(vr) else {
+            return false;
+        };
         // No variable there: NO_INDEX, past the end of every column.
-        let bits = self.values.column_values(column).get(i)?.to_bits();
-        // Finite: an exponent that is not all ones (bits, not a float compare).
-        (bits & EXPONENT != EXPONENT).then_some(f64::from_bits(bits))
+        let Some(value) = self.values.column_values(column).get(i) else {
+            return false;
+        };
+        // SAFETY: an f64 and a u64 have one size and alignment, and every u64 is an f64.
+        let (bits, out) = unsafe {
+            (
+                *(value as *const f64).cast::<u64>(),
+                &mut *(out as *mut f64).cast::<u64>(),
+            )
+        };
+        // Finite: an exponent that is not all ones (the sign shifted out, one compare).
+        if bits << 1 >= EXPONENT << 1 {
+            return false;
+        }
+        *out = bits;
+        true
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
