@@ -196,37 +196,68 @@ impl Fields for Measure {
     }
 }
 
-/// Appends the payload to a buffer.
-pub struct Writer<'a>(&'a mut Vec<u8>);
+/// Writes the payload into a buffer from `at` on: over the bytes already there (an in-memory
+/// state's buffer of the payload's length, [`payload_writer`]: a reused state's bytes are
+/// overwritten in place, with no test of its capacity and no call of `memcpy` per field),
+/// appended past its end ([`begin`]).
+pub struct Writer<'a> {
+    out: &'a mut Vec<u8>,
+    at: usize,
+}
+
+impl Writer<'_> {
+    #[inline(always)]
+    fn put(&mut self, bytes: &[u8]) {
+        let end = self.at + bytes.len();
+        match self.out.get_mut(self.at..end) {
+            Some(to) => copy_words(to, bytes),
+            None => self.append(bytes),
+        }
+        self.at = end;
+    }
+
+    /// [`Writer::put`] past the end of the buffer (out of line: not an in-memory state).
+    #[cold]
+    #[inline(never)]
+    fn append(&mut self, bytes: &[u8]) {
+        self.out.truncate(self.at);
+        self.out.extend_from_slice(bytes);
+    }
+}
 
 impl Fields for Writer<'_> {
     #[inline(always)]
     fn real(&mut self, _: &'static str, value: &mut f64) {
-        self.0.extend_from_slice(&value.to_le_bytes());
+        self.put(&value.to_le_bytes());
     }
     #[inline(always)]
     fn code(&mut self, _: &'static str, value: &mut u32, _: u32) {
-        self.0.extend_from_slice(&value.to_le_bytes());
+        self.put(&value.to_le_bytes());
     }
     #[inline(always)]
     fn matching(&mut self, _: &'static str, value: u32) {
-        self.0.extend_from_slice(&value.to_le_bytes());
+        self.put(&value.to_le_bytes());
     }
     /// All at once: on a little-endian target the values' bytes in memory are their
     /// `to_le_bytes`, so one copy writes them.
     #[inline]
     fn reals(&mut self, _: &'static str, values: &mut [f64]) {
         #[cfg(target_endian = "little")]
-        self.0.extend_from_slice(f64_bytes(values));
+        self.put(f64_bytes(values));
         #[cfg(not(target_endian = "little"))]
         for value in values {
-            self.0.extend_from_slice(&value.to_le_bytes());
+            self.put(&value.to_le_bytes());
         }
     }
     /// All at once: +0.0 is eight zero bytes.
     #[inline]
     fn zeros(&mut self, _: &'static str, count: usize, _: Option<&mut dyn FnMut(usize, &[f64])>) {
-        self.0.resize(self.0.len() + 8 * count, 0);
+        let end = self.at + 8 * count;
+        match self.out.get_mut(self.at..end) {
+            Some(to) => to.fill(0),
+            None => self.append(&vec![0; 8 * count]),
+        }
+        self.at = end;
     }
 }
 
@@ -245,9 +276,10 @@ fn f64_bytes_mut(values: &mut [f64]) -> &mut [u8] {
     unsafe { std::slice::from_raw_parts_mut(values.as_mut_ptr().cast::<u8>(), 8 * values.len()) }
 }
 
-/// Copies `from` into `to` (as long, a multiple of 8 bytes): up to 8 words as a copy of
-/// that fixed size, which needs no call of `memcpy` (that would cost more than the copy),
-/// more with `memcpy`.
+/// Copies `from` into `to` (as long): a whole number of words up to 8 as a copy of that
+/// fixed size, which needs no call of `memcpy` (that would cost more than the copy); any
+/// other length with `copy_from_slice` (inline for a length known when compiled, such as a
+/// code's 4 bytes; else `memcpy`).
 #[inline(always)]
 fn copy_words(to: &mut [u8], from: &[u8]) {
     match from.len() {
@@ -469,13 +501,14 @@ impl Fields for Reader<'_> {
     }
 }
 
-/// Starts an in-memory FMU state of `length` bytes, the payload's, in `out`: cleared, with
-/// room for them (a reused state has it and allocates nothing), to be written by the
-/// returned [`Writer`].
+/// Starts an in-memory FMU state of `length` bytes, the payload's, in `out`: that long (a
+/// reused state is, and allocates nothing), to be overwritten by the returned [`Writer`].
 pub fn payload_writer(out: &mut Vec<u8>, length: usize) -> Writer<'_> {
-    out.clear();
-    out.reserve_exact(length);
-    Writer(out)
+    if out.len() != length {
+        out.clear();
+        out.resize(length, 0);
+    }
+    Writer { out, at: 0 }
 }
 
 /// The bytes of the header before a payload, for a model whose GUID has `guid_length` bytes.
@@ -515,7 +548,8 @@ pub fn begin<'a>(out: &'a mut Vec<u8>, guid: &str) -> Writer<'a> {
     out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
     out.extend_from_slice(guid.as_bytes());
     out.extend_from_slice(&[0; 16]);
-    Writer(out)
+    let at = out.len();
+    Writer { out, at }
 }
 
 /// Fills in the payload's length and checksum of an FMU state started with [`begin`].
