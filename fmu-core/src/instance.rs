@@ -817,7 +817,7 @@ impl<M: Model> Instance<M> {
     /// `set_real` then answers.
     #[inline(always)]
     pub fn write_inputs(&mut self, vrs: &[u32], values: &[f64]) -> bool {
-        self.write_input_values(vrs.iter().copied().zip(values.iter().copied()))
+        self.write_input_values(vrs.iter().copied().zip(values.iter().copied()), false)
     }
 
     /// fmi3SetFloat64's fast path: [`Instance::write_inputs`] for FMI 3.0's value references,
@@ -827,6 +827,16 @@ impl<M: Model> Instance<M> {
     /// element of an array, a wrong count and `time`).
     #[inline(always)]
     pub fn write_elements(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+        // Scalars (the models' inputs), one value each, as FMI 2.0's; else an array's elements.
+        let scalars = vrs.iter().copied().zip(values.iter().copied());
+        (vrs.len() == values.len() && self.write_input_values(scalars, true))
+            || self.write_array_elements(vrs, values)
+    }
+
+    /// [`Instance::write_elements`] with an array among `vrs` (out of line: the models'
+    /// inputs are scalars).
+    #[inline(never)]
+    fn write_array_elements(&mut self, vrs: &[u32], values: &[f64]) -> bool {
         let lookup = Compiled::<M>::LOOKUP;
         let mut count = 0;
         for &vr in vrs {
@@ -835,29 +845,20 @@ impl<M: Model> Instance<M> {
             };
             count += elements;
         }
-        match count {
-            // No array among them: FMI 2.0's value references.
-            _ if count == vrs.len() && count == values.len() => self.write_inputs(vrs, values),
-            _ if count == values.len() => self.write_array_elements(vrs, values),
-            _ => false,
-        }
-    }
-
-    /// [`Instance::write_elements`] with an array among `vrs` (out of line: the models'
-    /// inputs are scalars).
-    #[inline(never)]
-    fn write_array_elements(&mut self, vrs: &[u32], values: &[f64]) -> bool {
-        let lookup = Compiled::<M>::LOOKUP;
         let elements = |vr: u32| vr..vr + lookup.fmi3_elements(vr).unwrap_or(0) as u32;
         let scalars = vrs.iter().flat_map(|&vr| elements(vr));
-        self.write_input_values(scalars.zip(values.iter().copied()))
+        count == values.len() && self.write_input_values(scalars.zip(values.iter().copied()), false)
     }
 
-    /// The fast setters' writes: every value reference an input and every value within its
-    /// rule, then all written (a value set to what it already is changes nothing); else
-    /// `false` and nothing written.
+    /// The fast setters' writes: every value reference an input (with `scalars`, an FMI 3.0
+    /// variable of one element) and every value within its rule, then all written (a value
+    /// set to what it already is changes nothing); else `false` and nothing written.
     #[inline(always)]
-    fn write_input_values(&mut self, pairs: impl Iterator<Item = (u32, f64)> + Clone) -> bool {
+    fn write_input_values(
+        &mut self,
+        pairs: impl Iterator<Item = (u32, f64)> + Clone,
+        scalars: bool,
+    ) -> bool {
         let lookup = Compiled::<M>::LOOKUP;
         let inputs = M::DECLARATION.inputs;
         let n = self.values.inputs.len();
@@ -866,6 +867,7 @@ impl<M: Model> Instance<M> {
                 return false;
             };
             let accepted = i < n
+                && (!scalars || lookup.fmi3_elements(vr) == Some(1))
                 && inputs
                     .get(i)
                     .is_some_and(|u| u.rule.accepts_bits(value.to_bits()));
