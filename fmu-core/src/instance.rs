@@ -30,9 +30,6 @@ use crate::variables::{
     Phase, Place, Variable,
 };
 
-/// The exponent bits of an f64: all ones for an infinity or NaN.
-const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-
 /// What a fast path may do in each state, by state: bit `standard` (0 for FMI 2.0, 1 for
 /// FMI 3.0) where that standard's Real getter (fmi2GetReal, fmi3GetFloat64) may be called on
 /// an instance of `standard` and `interface`, bit `2 + standard` where its Real setter may be
@@ -201,6 +198,11 @@ impl Values {
         }
     }
 
+    /// Whether every value is finite.
+    fn all_finite(&self) -> bool {
+        self.columns().into_iter().all(all_finite)
+    }
+
     #[inline]
     fn get(&self, slot: Slot) -> f64 {
         match slot {
@@ -224,6 +226,37 @@ impl Values {
     }
 }
 
+/// How far an instance's derivatives and outputs agree with its parameters, inputs and
+/// states. The low five bits of each are the columns of [`Values`] the getters' fast paths
+/// may read, bit `Column as u8` for each ([`Instance::readable_columns`]); the other kinds
+/// have none and differ above them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+enum Computed {
+    /// Not since one of those changed.
+    Stale = 0,
+    /// The outputs do; the derivatives not (a step answered from the held step's polynomial
+    /// computes them only when they are read).
+    Outputs = 1 << 5,
+    /// Both do.
+    All = 2 << 5,
+    /// As `Outputs`, and every value of [`Values`] but the derivatives is finite.
+    OutputsFinite = ALL_COLUMNS & !(1 << Column::Derivative as u8),
+    /// As `All`, and every value of [`Values`] is finite.
+    ///
+    /// `OutputsFinite` and `Finite` are what the getters' fast paths read in, without testing
+    /// each value (the derivatives in `Finite` only). Set where the values are computed: by
+    /// [`Instance::compute`], which tests them all, and by `fmi2DoStep`, which keeps no point
+    /// with a state or output that is not finite and tests the derivatives (and the inputs
+    /// that follow polynomials); the parameters and the other inputs are finite whenever a
+    /// step runs (a setter takes only finite values, every start value is one, and
+    /// fmi2ExitInitializationMode refuses a value that is not).
+    Finite = ALL_COLUMNS,
+}
+
+/// Every column of [`Values`], one bit each.
+const ALL_COLUMNS: u8 = (1 << 5) - 1;
+
 /// The experiment set by `fmi2SetupExperiment`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ExperimentSetup {
@@ -245,11 +278,8 @@ pub struct Instance<M: Model> {
     fast_states: [u8; InstanceState::ALL.len()],
     pub resource_location: Option<PathBuf>,
     pub values: Values,
-    /// Whether derivatives and outputs agree with the current parameters, inputs and states.
-    computed_valid: bool,
-    /// Whether the derivatives do, while `computed_valid` (a step answered from the held
-    /// step's polynomial computes them only when they are read).
-    derivatives_valid: bool,
+    /// How far derivatives and outputs agree with the current parameters, inputs and states.
+    computed: Computed,
     pub time: f64,
     pub experiment: ExperimentSetup,
     /// The runtime's parameters `solver` and `fixed_step`.
@@ -282,8 +312,7 @@ impl<M: Model> Instance<M> {
             fast_states: fast_states(Standard::Fmi2, Interface::CoSimulation),
             resource_location,
             values: Values::start(decl),
-            computed_valid: false,
-            derivatives_valid: false,
+            computed: Computed::Stale,
             time: 0.0,
             experiment: ExperimentSetup::default(),
             solver: SolverSettings::default(),
@@ -398,12 +427,17 @@ impl<M: Model> Instance<M> {
     /// initialization ends, first the calculated states from the exact variables.
     #[inline]
     fn compute(&mut self) {
-        if !self.computed_valid {
-            self.recompute();
-        } else if !self.derivatives_valid {
-            let v = &mut self.values;
-            M::slice_derivatives(&v.parameters, &v.inputs, &v.states, &mut v.derivatives);
-            self.derivatives_valid = true;
+        match self.computed {
+            Computed::Stale => self.recompute(),
+            Computed::Outputs | Computed::OutputsFinite => {
+                let v = &mut self.values;
+                M::slice_derivatives(&v.parameters, &v.inputs, &v.states, &mut v.derivatives);
+                self.computed = Computed::All;
+            }
+            Computed::All | Computed::Finite => {}
+        }
+        if self.computed == Computed::All && self.values.all_finite() {
+            self.computed = Computed::Finite;
         }
     }
 
@@ -429,8 +463,7 @@ impl<M: Model> Instance<M> {
             M::slice_outputs(&v.parameters, &v.inputs, &v.states, &mut v.outputs);
         }
         M::slice_derivatives(&v.parameters, &v.inputs, &v.states, &mut v.derivatives);
-        self.computed_valid = true;
-        self.derivatives_valid = true;
+        self.computed = Computed::All;
     }
 
     pub fn setup_experiment(
@@ -481,7 +514,7 @@ impl<M: Model> Instance<M> {
     pub fn enter_initialization_mode(&mut self) -> FmiResult {
         self.time = self.experiment.start_time;
         self.state = InstanceState::InitializationMode;
-        self.computed_valid = false;
+        self.computed = Computed::Stale;
         self.integrator.restart();
         Ok(Status::Ok)
     }
@@ -498,7 +531,7 @@ impl<M: Model> Instance<M> {
             Interface::ModelExchange => InstanceState::EventMode,
             Interface::CoSimulation => InstanceState::StepComplete,
         };
-        self.computed_valid = false;
+        self.computed = Computed::Stale;
         self.integrator.restart();
         self.compute();
         if let Some(bad) = self.first_non_finite() {
@@ -566,7 +599,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> FmiResult {
         self.values = Values::start(&M::DECLARATION);
         self.input_polynomials.clear();
-        self.computed_valid = false;
+        self.computed = Computed::Stale;
         self.experiment = ExperimentSetup::default();
         self.time = 0.0;
         self.solver = SolverSettings::default();
@@ -582,16 +615,16 @@ impl<M: Model> Instance<M> {
     /// `out` partly written, for anything else: [`Instance::get_real`] then answers.
     #[inline(always)]
     pub fn read_reals(&self, vrs: &[u32], out: &mut [f64]) -> bool {
-        if !self.values_current() {
-            return false;
-        }
+        let columns = self.readable_columns();
         // One value (a controller's output) without the loop's counter and constants.
         if let ([vr], [value]) = (vrs, &mut *out) {
-            return self.read_real(*vr, value);
+            return self.read_real(*vr, value, columns);
         }
-        vrs.iter()
-            .zip(out.iter_mut())
-            .all(|(&vr, value)| self.read_real(vr, value))
+        columns != 0
+            && vrs
+                .iter()
+                .zip(out.iter_mut())
+                .all(|(&vr, value)| self.read_real(vr, value, columns))
     }
 
     /// fmi3GetFloat64's fast path: [`Instance::read_reals`] for FMI 3.0's value references,
@@ -601,7 +634,8 @@ impl<M: Model> Instance<M> {
     /// count). The independent variable `time` is left to the full call.
     #[inline(always)]
     pub fn read_elements(&self, vrs: &[u32], out: &mut [f64]) -> bool {
-        if !self.values_current() {
+        let columns = self.readable_columns();
+        if columns == 0 {
             return false;
         }
         let mut at = 0;
@@ -612,7 +646,7 @@ impl<M: Model> Instance<M> {
             let Some(values) = out.get_mut(at..at + elements) else {
                 return false;
             };
-            if !self.read_reals_from(vr, values) {
+            if !self.read_reals_from(vr, values, columns) {
                 return false;
             }
             at += elements;
@@ -623,47 +657,40 @@ impl<M: Model> Instance<M> {
     /// The values of the variables `first`, `first + 1`, ... into `out` ([`Instance::read_real`]
     /// each), the common case of one value apart.
     #[inline(always)]
-    fn read_reals_from(&self, first: u32, out: &mut [f64]) -> bool {
+    fn read_reals_from(&self, first: u32, out: &mut [f64], columns: u8) -> bool {
         if let [value] = out {
-            return self.read_real(first, value);
+            return self.read_real(first, value, columns);
         }
         (first..)
             .zip(out)
-            .all(|(vr, value)| self.read_real(vr, value))
+            .all(|(vr, value)| self.read_real(vr, value, columns))
     }
 
-    /// Whether the derivatives and outputs are up to date (a getter's fast path reads only
-    /// then).
+    /// The columns of [`Values`] a getter's fast path may read, bit `column` for each (and
+    /// tests no value there): those up to date, when all of them are finite; none else.
     #[inline(always)]
-    fn values_current(&self) -> bool {
-        // Both flags as one word (one compare where the compiler places them side by side).
-        u16::from_le_bytes([self.computed_valid as u8, self.derivatives_valid as u8]) == 0x0101
+    fn readable_columns(&self) -> u8 {
+        self.computed as u8 & ALL_COLUMNS
     }
 
-    /// The value of the model variable `vr` into `out` when it is in the lookup table and
-    /// finite (the fast paths' one read; `false` for anything else), with no floating-point
-    /// arithmetic: its bits are loaded, tested and stored.
+    /// The value of the model variable `vr` into `out` when it is in the lookup table and in
+    /// one of `columns` ([`Instance::readable_columns`]: then it is finite), the fast paths'
+    /// one read (`false` for anything else), with no floating-point arithmetic: its bits are
+    /// copied.
     #[inline(always)]
-    fn read_real(&self, vr: u32, out: &mut f64) -> bool {
+    fn read_real(&self, vr: u32, out: &mut f64, columns: u8) -> bool {
         let Some((column, i)) = Compiled::<M>::LOOKUP.entry(vr) else {
             return false;
         };
+        if columns >> column as u8 & 1 == 0 {
+            return false;
+        }
         // No variable there: NO_INDEX, past the end of every column.
         let Some(value) = self.values.column_values(column).get(i) else {
             return false;
         };
         // SAFETY: an f64 and a u64 have one size and alignment, and every u64 is an f64.
-        let (bits, out) = unsafe {
-            (
-                *(value as *const f64).cast::<u64>(),
-                &mut *(out as *mut f64).cast::<u64>(),
-            )
-        };
-        // Finite: an exponent that is not all ones (the sign shifted out, one compare).
-        if bits << 1 >= EXPONENT << 1 {
-            return false;
-        }
-        *out = bits;
+        unsafe { *(out as *mut f64).cast::<u64>() = *(value as *const f64).cast::<u64>() };
         true
     }
 
@@ -886,7 +913,7 @@ impl<M: Model> Instance<M> {
             }
         }
         if changed {
-            self.computed_valid = false;
+            self.computed = Computed::Stale;
             self.integrator.restart();
         }
         true
@@ -931,7 +958,7 @@ impl<M: Model> Instance<M> {
             }
         }
         if changed {
-            self.computed_valid = false;
+            self.computed = Computed::Stale;
             self.integrator.restart();
         }
         Ok(Status::Ok)
@@ -1012,13 +1039,20 @@ impl<M: Model> Instance<M> {
         // value is not kept, so that fmi2GetReal never returns one.
         let v = &mut self.values;
         M::slice_outputs(&v.parameters, &v.inputs, &v.states, &mut v.outputs);
-        self.computed_valid = true;
-        self.derivatives_valid = match self.integrator.derivative_at(reached) {
+        // The states and outputs are finite (tested below: a point where one is not is not
+        // kept) and so are the knowns ([`Computed::Finite`]), but for inputs that follow
+        // polynomials.
+        let finite = constant_inputs || all_finite(&v.inputs);
+        self.computed = match self.integrator.derivative_at(reached) {
             Some(derivative) => {
                 v.derivatives.copy_from_slice(derivative);
-                true
+                match finite && all_finite(&v.derivatives) {
+                    true => Computed::Finite,
+                    false => Computed::All,
+                }
             }
-            None => false,
+            None if finite => Computed::OutputsFinite,
+            None => Computed::Outputs,
         };
         let discarded = self.standard.after_discarded_step();
         // FMI 3.0's instance goes back to its own time, which `point` may be off by rounding.
@@ -1074,7 +1108,7 @@ impl<M: Model> Instance<M> {
         self.values.states.copy_from_slice(&self.step_start);
         self.input_polynomials.undo_step(&mut self.values.inputs);
         self.integrator.undo_step(before);
-        self.computed_valid = false;
+        self.computed = Computed::Stale;
         self.time = time;
         self.state = state;
     }

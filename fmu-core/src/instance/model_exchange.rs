@@ -75,7 +75,7 @@ impl<M: Model> Instance<M> {
         M::slice_check_states(x)
             .map_err(|rule| FmiError::error(format!("{F}: {rule}; nothing was set")))?;
         self.values.states.copy_from_slice(x);
-        self.computed_valid = false;
+        self.computed = super::Computed::Stale;
         self.integrator.restart();
         Ok(Status::Ok)
     }

@@ -130,7 +130,7 @@ impl<M: Model> Instance<M> {
         }
         self.fmu_state_fields(&mut OwnReader::new(&saved.payload));
         // The integrator continues from the point and the held step the state carries.
-        self.computed_valid = false;
+        self.computed = super::Computed::Stale;
         self.log_event(|| {
             format!(
                 "FMU state restored: t = {}, state {}",

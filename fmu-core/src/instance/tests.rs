@@ -660,10 +660,36 @@ fn the_getters_fast_path_reads_what_the_full_getter_reads_or_declines() {
         "runtime parameter"
     );
     assert!(!inst.read_reals(&[999], &mut one), "no variable");
-    inst.values.outputs[0] = f64::INFINITY;
-    let y = decl.outputs[0].value_reference;
-    assert!(!inst.read_reals(&[y], &mut one), "not finite");
-    refused(inst.get_real(&[y], &mut one), "is not finite");
+    // After a step that lands (an input changed), what the step computed is read at once,
+    // the derivatives, which the integrator does not know there, when computed.
+    inst.set_real(&[U], &[0.5]).unwrap();
+    inst.do_step(inst.time, 1e-3).unwrap();
+    let not_derivatives = [0, 1, U, X1, X2, Y1, Y1 + 1];
+    let mut fast = [0.0; 7];
+    assert!(inst.read_reals(&not_derivatives, &mut fast), "after a step");
+    let mut two = [0.0; 2];
+    assert!(
+        !inst.read_reals(&[X1, DER_X2], &mut two),
+        "{:?}",
+        inst.computed
+    );
+    assert_eq!(
+        fast.map(f64::to_bits).to_vec(),
+        reals(&mut inst, &not_derivatives)
+    );
+    assert!(
+        inst.read_reals(&[X1, DER_X2], &mut two),
+        "computed when read"
+    );
+    // y1 = x1^2 x2 + u^3 overflows: the full getter discards it, the fast path reads no
+    // value, not even a finite one.
+    inst.set_real(&[U], &[1e103]).unwrap();
+    refused(inst.get_real(&[Y1], &mut one), "is not finite");
+    assert!(!inst.read_reals(&[Y1], &mut one), "not finite");
+    assert!(
+        !inst.read_reals(&[X1], &mut one),
+        "another value not finite"
+    );
 }
 
 /// The driven pendulum with its outputs as one FMI 3.0 array, `y` (`y1`, `y2`).
@@ -760,9 +786,9 @@ fn the_fmi3_getters_fast_path_reads_arrays_as_the_full_getter_does_or_declines()
     let time = crate::description::TIME_VALUE_REFERENCE;
     assert!(!inst.read_elements(&[time], &mut one), "time");
     assert!(!inst.read_elements(&[999], &mut one), "no variable");
-    inst.values.outputs[1] = f64::NAN;
-    assert!(!inst.read_elements(&[Y1], &mut two), "y[2] not finite");
+    inst.set_real(&[U], &[1e103]).unwrap();
     refused(inst.get_real(&[Y1, 8], &mut two), "is not finite");
+    assert!(!inst.read_elements(&[Y1], &mut two), "y[1] not finite");
     // Without arrays (FMI 2.0's model), every value reference is one value.
     let mut plain = initialized(Interface::CoSimulation).for_standard(Standard::Fmi3);
     assert!(plain.read_elements(&[X2, X1], &mut two));
@@ -837,8 +863,12 @@ fn the_setters_fast_path_writes_what_the_full_setter_writes_or_declines() {
         };
         assert!(fast.write_inputs(vrs, values));
         full.set_real(vrs, values).unwrap();
-        assert_eq!(fast.computed_valid, full.computed_valid, "step {k}");
-        assert_eq!(fast.computed_valid, k == 3 || k == 4, "step {k}");
+        assert_eq!(fast.computed, full.computed, "step {k}");
+        assert_eq!(
+            fast.computed != Computed::Stale,
+            k == 3 || k == 4,
+            "step {k}"
+        );
         assert_eq!(fast.integrator.lands(), full.integrator.lands(), "step {k}");
         assert_eq!(
             reals(&mut fast, &[U, X1, X2, Y1]),
@@ -972,8 +1002,12 @@ fn the_fmi3_setters_fast_path_writes_arrays_as_the_full_setter_does_or_declines(
         };
         assert!(fast_written, "step {k}");
         full_set(&mut full, &[U], values).unwrap();
-        assert_eq!(fast.computed_valid, full.computed_valid, "step {k}");
-        assert_eq!(fast.computed_valid, k == 1 || k == 4, "step {k}: restarts");
+        assert_eq!(fast.computed, full.computed, "step {k}");
+        assert_eq!(
+            fast.computed != Computed::Stale,
+            k == 1 || k == 4,
+            "step {k}: restarts"
+        );
         assert_eq!(fast.integrator.lands(), full.integrator.lands(), "step {k}");
         assert_eq!(bits(&fast.values.inputs), bits(values), "step {k}");
         assert_eq!(bits(&fast.values.inputs), bits(&full.values.inputs));
