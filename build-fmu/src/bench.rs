@@ -7,11 +7,13 @@
 //! 2. `do-step`: nanoseconds per `fmi2DoStep` at h = 1 ms for each solver, through each
 //!    model's C entry points linked from its rlib into the bench binary `benches/do_step.rs`
 //!    (so that Python's call overhead is not measured); what the FMU's own floating-point
-//!    environment adds to a call when the host has enabled floating-point traps; and the bare
-//!    right-hand-side evaluation on the states of the native host's run;
+//!    environment adds to a call when the host has enabled floating-point traps; and the
+//!    runtime's share of `fmi2DoStep` beyond the bare evaluations of the equations, the step
+//!    and the evaluations timed next to each other in that process
+//!    (`fmu_host::runtime_share`);
 //! 3. `native`: the native dlopen host on every library and on the C fixture (a forward-Euler
-//!    FMU, the floor): stepping with evaluations per step and the runtime's share beyond them,
-//!    and the lifecycle calls (`bench_native.rs`);
+//!    FMU, the floor): stepping with evaluations per step, and the lifecycle calls against
+//!    the fixture in the same process (`bench_native.rs`);
 //! 4. `host-loop`: fmpy's `FMU2Slave` loop of 100 000 x doStep(1 ms) with each plant against
 //!    the C fixture, as ratios from alternating runs (`tests/support/bench_host_loop.py`);
 //! 5. `sweeps`: sweep throughput of `python/fmu_sweep`, serially and on two dask workers
@@ -20,7 +22,6 @@
 //! With `--update-readme` the tables go into the README's generated sections (wall times:
 //! not compared by the test run).
 
-use std::collections::HashMap;
 use std::process::Command;
 
 use crate::cli::BenchPart;
@@ -46,22 +47,36 @@ pub fn run(update_readme: bool, only: &[BenchPart]) -> Result<(), String> {
             "python tests/support/bench_solvers.py",
         )?;
     }
-    let bare = if wanted(BenchPart::DoStep) {
-        do_step_benches()?
-    } else {
-        HashMap::new()
-    };
+    if wanted(BenchPart::DoStep) {
+        let share = do_step_benches()?;
+        let label = measured_label(&python)?;
+        println!(
+            "\nThe runtime's share of fmi2DoStep beyond the bare evaluations of the equations, timed \
+             next to them in one process (`benches/do_step.rs`, `fmu_host::runtime_share`; thread CPU \
+             time, medians of the rounds):\n"
+        );
+        println!("{share}\n{label}");
+        if update_readme {
+            write_section(
+                &python,
+                "bench-runtime-share",
+                &format!("{share}\n{label}\n"),
+            )?;
+        }
+    }
     let euler = crate::bench_native::build_euler_fmu(&python)?;
     if wanted(BenchPart::Native) {
-        let tables = crate::bench_native::run(&python, &fmu_dir, &euler, &bare)?;
+        let tables = crate::bench_native::run(&python, &fmu_dir, &euler)?;
         let label = measured_label(&python)?;
         println!(
             "\nStepping natively (`build-fmu/bench/native_host.c`, dlopen; thread CPU time, medians; \
-             the runtime's share is (fmi2DoStep - evaluations x the bare evaluation of `benches/do_step.rs`) / \
-             fmi2DoStep; with fmi2SetReal, fmi2DoStep is the pair minus fmi2SetReal's own time):\n"
+             fmi2SetReal's part is its time per value in the lifecycle table times the inputs):\n"
         );
         println!("{}", tables.stepping);
-        println!("The lifecycle calls natively (same host; CPU time unless marked wall):\n");
+        println!(
+            "The lifecycle calls natively (same host; CPU time unless marked wall; against the C fixture \
+             in the same process, medians of the rounds' ratios):\n"
+        );
         println!("{}\n{label}", tables.lifecycle);
         if update_readme {
             write_section(
@@ -100,13 +115,15 @@ pub fn run(update_readme: bool, only: &[BenchPart]) -> Result<(), String> {
     Ok(())
 }
 
-/// Runs every model's `benches/do_step.rs` and prints its tables; returns the bare
-/// right-hand-side evaluation of each model with states on the states of the native host's
-/// two runs, with the inputs unchanged and set before every step (`BARE` lines), in ns.
-fn do_step_benches() -> Result<HashMap<String, crate::bench_native::Bare>, String> {
+/// Runs every model's `benches/do_step.rs` and prints its tables; returns the table of the
+/// runtime's share of each model with states (`SHARE` lines), Markdown.
+fn do_step_benches() -> Result<String, String> {
     let mut rows = Vec::new();
     let mut environment_rows = Vec::new();
-    let mut bare = HashMap::new();
+    let mut share = String::from(
+        "| FMU | inputs | fmi2DoStep(1 ms) [ns] | RHS evaluations per step | bare derivatives [ns] | bare outputs [ns] | runtime's share (outputs counted as its work) | runtime's share (outputs counted as the model's) |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|\n",
+    );
     for model in models::shipped() {
         let output = cargo()
             .args([
@@ -135,17 +152,7 @@ fn do_step_benches() -> Result<HashMap<String, crate::bench_native::Bare>, Strin
                 .map(|fields| fields.split_whitespace().collect::<Vec<_>>().join(" | ")),
         );
         environment_rows.extend(stdout.lines().filter_map(environment_row));
-        bare.extend(stdout.lines().filter_map(|line| {
-            let fields: Vec<&str> = line.strip_prefix("BARE ")?.split_whitespace().collect();
-            let [name, unchanged, closed_loop] = fields[..] else {
-                return None;
-            };
-            let bare = crate::bench_native::Bare {
-                unchanged: unchanged.parse().ok()?,
-                closed_loop: closed_loop.parse().ok()?,
-            };
-            Some((name.to_string(), bare))
-        }));
+        share.extend(stdout.lines().filter_map(share_row));
     }
     println!("\nOne fmi2DoStep at h = 1 ms, 10 s from the start values, median of 5 runs (`benches/do_step.rs`):\n");
     println!("| model | solver | tolerance | ns per fmi2DoStep | RHS evaluations per step |");
@@ -163,7 +170,7 @@ fn do_step_benches() -> Result<HashMap<String, crate::bench_native::Bare>, Strin
     for row in environment_rows {
         println!("| {row} |");
     }
-    Ok(bare)
+    Ok(share)
 }
 
 /// The label of wall-time figures (machine, day, load), from `readme_figures.py`.
@@ -197,6 +204,31 @@ fn write_section(python: &std::path::Path, name: &str, body: &str) -> Result<(),
     Ok(())
 }
 
+/// A `SHARE model run step evaluations derivatives outputs share share_beyond_outputs` line
+/// (`fmu_host::runtime_share`) as a table row, shares in percent.
+fn share_row(line: &str) -> Option<String> {
+    let fields: Vec<&str> = line.strip_prefix("SHARE ")?.split_whitespace().collect();
+    let [model, run, figures @ ..] = &fields[..] else {
+        return None;
+    };
+    let numbers: Vec<f64> = figures
+        .iter()
+        .map(|f| f.parse().ok())
+        .collect::<Option<_>>()?;
+    let [step, evaluations, derivatives, outputs, share, beyond_outputs] = numbers[..] else {
+        return None;
+    };
+    let inputs = match *run {
+        "closed-loop" => "set before every step",
+        _ => "unchanged",
+    };
+    Some(format!(
+        "| {model} | {inputs} | {step:.0} | {evaluations:.2} | {derivatives:.1} | {outputs:.1} | {:.0} % | {:.0} % |\n",
+        100.0 * share,
+        100.0 * beyond_outputs
+    ))
+}
+
 /// A `FENV model step switch` line as a table row with the ratio.
 fn environment_row(line: &str) -> Option<String> {
     let fields: Vec<&str> = line.strip_prefix("FENV ")?.split_whitespace().collect();
@@ -208,4 +240,25 @@ fn environment_row(line: &str) -> Option<String> {
         "{model} | {step:.0} | {switch:.1} | {:.2} %",
         100.0 * switch / step
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::share_row;
+
+    #[test]
+    fn a_share_line_becomes_a_row_in_percent() {
+        let line = "SHARE Quadrotor closed-loop 397.2 3.000 54.04 12.50 0.5700 0.5385";
+        assert_eq!(
+            share_row(line).as_deref(),
+            Some(
+                "| Quadrotor | set before every step | 397 | 3.00 | 54.0 | 12.5 | 57 % | 54 % |\n"
+            )
+        );
+        assert_eq!(
+            share_row("SHARE Quadrotor unchanged 99 0.01 57 12 x 0.9"),
+            None
+        );
+        assert_eq!(share_row("FENV Quadrotor 99 6.1"), None);
+    }
 }

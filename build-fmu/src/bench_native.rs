@@ -3,15 +3,16 @@
 //! gets a modelDescription.xml of its own here, so that fmpy loads it too) and the native
 //! host `build-fmu/bench/native_host.c` (dlopen, as a simulator does), runs the host on every
 //! model's released library and on the fixture, and prints two Markdown tables: stepping
-//! (ns per fmi2DoStep, evaluations per step, the runtime's share beyond its right-hand-side
-//! evaluations, with the inputs unchanged and in a closed loop that sets every input before
-//! each step; issue 11 item 3: at most 25 % in the closed loop) and the lifecycle calls (FMU
-//! state get + set, fmi2GetReal/fmi2SetReal per value against the fixture getting and setting
-//! as many values per call, run next to each model in 3 rounds, fmi2Instantiate + fmi2FreeInstance,
-//! resident memory of the first and of each further instance, `.so` size). Goals (issue 11 item 4, issue 10 item 4): state get + set at most
-//! 100 ns, fmi2GetReal at most 2x the fixture per value, instantiate + free under 2 us, the
-//! first instance under 64 KiB, each further one at most 4 KiB. A benchmark: it asserts
-//! nothing.
+//! (ns per fmi2DoStep and evaluations per step, with the inputs unchanged and in a closed
+//! loop that sets every input before each step; the runtime's share of a step is measured
+//! in one process by `benches/do_step.rs`) and the lifecycle calls (FMU state get + set,
+//! fmi2GetReal/fmi2SetReal per value against the fixture getting and setting as many values
+//! per call, loaded into the same host process and timed next to the FMU in rounds: a ratio
+//! is the median of the rounds' ratios; fmi2Instantiate + fmi2FreeInstance, resident memory
+//! of the first and of each further instance, `.so` size). Goals (issue 11 item 4, issue 10
+//! item 4): state get + set at most 100 ns, fmi2GetReal at most 2x the fixture per value,
+//! instantiate + free under 2 us, the first instance under 64 KiB, each further one at most
+//! 4 KiB. A benchmark: it asserts nothing.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -110,43 +111,35 @@ pub fn build_euler_fmu(python: &Path) -> Result<PathBuf, String> {
     Ok(dir)
 }
 
-/// One bare right-hand-side evaluation [ns] on the states of the native host's two runs:
-/// with the inputs unchanged, and set before every step (`benches/do_step.rs`).
-#[derive(Clone, Copy, Debug)]
-pub struct Bare {
-    pub unchanged: f64,
-    pub closed_loop: f64,
-}
-
-/// The runtime's share of a step of `step_ns` beyond `evaluations` of `bare_ns` each, "-"
-/// without a bare cost or a step.
-fn runtime_share(step_ns: f64, evaluations: f64, bare_ns: Option<f64>) -> String {
-    match bare_ns {
-        Some(bare) if step_ns > 0.0 && evaluations >= 0.0 => {
-            format!("{:.0} %", 100.0 * (step_ns - evaluations * bare) / step_ns)
-        }
-        _ => "-".to_string(),
-    }
-}
-
-/// One FMU's figures, as the native host prints them (`key=value`).
-struct Figures(HashMap<String, f64>);
+/// One FMU's figures, as the native host prints them (`key=value`, the lifecycle calls'
+/// `key=round1,round2,...`).
+struct Figures(HashMap<String, Vec<f64>>);
 
 impl Figures {
-    fn get(&self, key: &str) -> f64 {
-        self.0.get(key).copied().unwrap_or(f64::NAN)
+    fn parse(fields: &str) -> Figures {
+        let values = |list: &str| list.split(',').filter_map(|v| v.parse().ok()).collect();
+        Figures(
+            fields
+                .split_whitespace()
+                .filter_map(|kv| kv.split_once('='))
+                .map(|(k, v)| (k.to_string(), values(v)))
+                .collect(),
+        )
     }
 
-    /// Each figure's median over `runs`.
-    fn median(runs: &[Figures]) -> Figures {
-        let keys = runs.iter().flat_map(|run| run.0.keys()).cloned();
-        Figures(
-            keys.map(|key| {
-                let value = median(runs.iter().map(|run| run.get(&key)).collect());
-                (key, value)
-            })
-            .collect(),
-        )
+    /// The figure, the median of its rounds (NaN when not measured).
+    fn get(&self, key: &str) -> f64 {
+        median(self.0.get(key).cloned().unwrap_or_default())
+    }
+
+    /// The ratio of `key` to the fixture's (`floor_` + `key`), the median of the rounds'
+    /// ratios: each round timed both next to each other in one process.
+    fn against_floor(&self, key: &str) -> f64 {
+        let (Some(mine), Some(floor)) = (self.0.get(key), self.0.get(&format!("floor_{key}")))
+        else {
+            return f64::NAN;
+        };
+        median(mine.iter().zip(floor).map(|(a, b)| a / b).collect())
     }
 
     /// `value` with `decimals`, "-" for what the host did not measure (negative).
@@ -156,14 +149,19 @@ impl Figures {
             _ => "-".to_string(),
         }
     }
+
+    /// `key` as a ratio to the fixture's with as many values, with the fixture's figure;
+    /// "1.0x" for the fixture itself (`compared` false).
+    fn show_against_floor(&self, key: &str, compared: bool) -> String {
+        if !compared {
+            return "1.0x".to_string();
+        }
+        match (self.against_floor(key), self.get(&format!("floor_{key}"))) {
+            (ratio, theirs) if ratio > 0.0 && theirs > 0.0 => format!("{ratio:.1}x ({theirs:.1})"),
+            _ => "-".to_string(),
+        }
+    }
 }
-
-/// Rounds of each model's runs, the fixture's next to each (the machine's speed changes
-/// between processes): figures are medians of the rounds, ratios medians of the rounds'.
-const ROUNDS: usize = 3;
-
-/// The figures compared with the fixture's, as [`Row::ratios`] holds them.
-const RATIOS: [&str; 2] = ["get_real_ns", "set_real_ns"];
 
 /// The median of `values` (NaN for none).
 fn median(mut values: Vec<f64>) -> f64 {
@@ -171,36 +169,14 @@ fn median(mut values: Vec<f64>) -> f64 {
     values.get(values.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
-/// One line of the tables: an FMU's figures, the fixture's with as many values per call
-/// (`None` for the fixture itself), how many values a call gets and sets, the library's
-/// size and the bare evaluation of its equations.
+/// One line of the tables: an FMU's figures (with the fixture's next to them, unless it is
+/// the fixture), how many values a call gets and sets, the library's size.
 struct Row {
     name: &'static str,
     figures: Figures,
-    floor: Option<Figures>,
-    /// Of fmi2GetReal and fmi2SetReal per value: the median of the rounds' ratios to the
-    /// fixture.
-    ratios: [f64; 2],
+    compared: bool,
     counts: (usize, usize),
     size: Option<u64>,
-    bare: Option<Bare>,
-}
-
-impl Row {
-    /// `key` as a ratio to the fixture's with as many values, with the fixture's figure.
-    fn against_floor(&self, key: &str) -> String {
-        let Some(floor) = &self.floor else {
-            return "1.0x".to_string();
-        };
-        let ratio = RATIOS
-            .iter()
-            .position(|k| *k == key)
-            .map_or(f64::NAN, |i| self.ratios[i]);
-        match floor.get(key) {
-            theirs if ratio > 0.0 && theirs > 0.0 => format!("{ratio:.1}x ({theirs:.1})"),
-            _ => "-".to_string(),
-        }
-    }
 }
 
 fn value_references(vrs: impl Iterator<Item = u32>) -> String {
@@ -212,35 +188,18 @@ fn value_references(vrs: impl Iterator<Item = u32>) -> String {
     }
 }
 
-fn run_host(
-    host: &Path,
-    library: &Path,
-    guid: &str,
-    outputs: &str,
-    inputs: &str,
-) -> Result<Figures, String> {
+/// Runs the native host with `arguments` (`LIB GUID OUTPUTS INPUTS`, then the fixture's).
+fn run_host(host: &Path, arguments: &[&std::ffi::OsStr]) -> Result<Figures, String> {
     let output = Command::new(host)
-        .args([
-            library.as_os_str(),
-            guid.as_ref(),
-            outputs.as_ref(),
-            inputs.as_ref(),
-        ])
+        .args(arguments)
         .output()
         .map_err(|e| format!("{}: {e}", host.display()))?;
     let stdout = String::from_utf8_lossy(&output.stdout);
     let line = stdout.lines().find_map(|line| line.strip_prefix("NATIVE "));
     match line {
-        Some(fields) if output.status.success() => Ok(Figures(
-            fields
-                .split_whitespace()
-                .filter_map(|kv| kv.split_once('='))
-                .filter_map(|(k, v)| Some((k.to_string(), v.parse().ok()?)))
-                .collect(),
-        )),
+        Some(fields) if output.status.success() => Ok(Figures::parse(fields)),
         _ => Err(format!(
-            "native_host on {}: {}{}",
-            library.display(),
+            "native_host {arguments:?}: {}{}",
             stdout,
             String::from_utf8_lossy(&output.stderr)
         )),
@@ -273,21 +232,26 @@ fn shipped_library(fmu_dir: &Path, name: &str) -> Result<PathBuf, String> {
 }
 
 /// Runs the native host on every packaged model's library (from the `.fmu` files in
-/// `fmu_dir`) and on the fixture in `euler` (from [`build_euler_fmu`]); `bare` is each
-/// model's bare right-hand-side evaluation on the states of the same runs
-/// (`benches/do_step.rs`, `BARE` lines).
-pub fn run(
-    python: &Path,
-    fmu_dir: &Path,
-    euler: &Path,
-    bare: &HashMap<String, Bare>,
-) -> Result<Tables, String> {
+/// `fmu_dir`), each with the fixture in `euler` (from [`build_euler_fmu`]) getting and setting
+/// as many values per call in the same process, and on the fixture alone.
+pub fn run(python: &Path, fmu_dir: &Path, euler: &Path) -> Result<Tables, String> {
     let headers = crate::header_check::official_headers(python)?;
     let host = target_dir().join("bench/native_host");
     compile(&headers, "build-fmu/bench/native_host.c", &["-ldl"], &host)?;
     let fixture_library = euler.join(format!("binaries/linux64/{EULER_IDENTIFIER}.so"));
-    let fixture = run_host(&host, &fixture_library, EULER_GUID, "0,1", "2")?;
-    let mut rows = Vec::new();
+    let fixture = [
+        fixture_library.as_os_str(),
+        EULER_GUID.as_ref(),
+        "0,1".as_ref(),
+        "2".as_ref(),
+    ];
+    let mut rows = vec![Row {
+        name: "C fixture (forward Euler)",
+        figures: run_host(&host, &fixture)?,
+        compared: false,
+        counts: (2, 1),
+        size: std::fs::metadata(&fixture_library).map(|m| m.len()).ok(),
+    }];
     for model in crate::models::shipped() {
         let library = shipped_library(fmu_dir, model.name())?;
         let (_, guid) = (model.model_description)();
@@ -302,81 +266,49 @@ pub fn run(
             .filter(|v| v.causality == Causality::Input)
             .map(|v| v.value_reference)
             .collect();
-        // The fixture getting and setting as many values per call, run next to the plant.
+        let (output_vrs, input_vrs) = (
+            value_references(outputs.iter().copied()),
+            value_references(inputs.iter().copied()),
+        );
+        // The fixture getting and setting as many values per call, in the same process.
         let (fixture_outputs, fixture_inputs) = euler_value_references(outputs.len(), inputs.len());
-        let (mut floors, mut runs) = (Vec::new(), Vec::new());
-        for _ in 0..ROUNDS {
-            floors.push(run_host(
-                &host,
-                &fixture_library,
-                EULER_GUID,
-                &fixture_outputs,
-                &fixture_inputs,
-            )?);
-            runs.push(run_host(
-                &host,
-                &library,
-                &guid,
-                &value_references(outputs.iter().copied()),
-                &value_references(inputs.iter().copied()),
-            )?);
-        }
-        let ratios = RATIOS.map(|key| {
-            median(
-                runs.iter()
-                    .zip(&floors)
-                    .map(|(run, floor)| run.get(key) / floor.get(key))
-                    .collect(),
-            )
-        });
-        let (figures, floor) = (Figures::median(&runs), Figures::median(&floors));
+        let arguments = [
+            library.as_os_str(),
+            guid.as_ref(),
+            output_vrs.as_ref(),
+            input_vrs.as_ref(),
+            fixture[0],
+            fixture[1],
+            fixture_outputs.as_ref(),
+            fixture_inputs.as_ref(),
+        ];
         let size = std::fs::metadata(&library)
             .map_err(|e| format!("{}: {e}", library.display()))?
             .len();
         rows.push(Row {
             name: model.name(),
-            figures,
-            floor: Some(floor),
-            ratios,
+            figures: run_host(&host, &arguments)?,
+            compared: true,
             counts: (outputs.len(), inputs.len()),
             size: Some(size),
-            bare: bare.get(model.name()).copied(),
         });
     }
-    let fixture_row = Row {
-        name: "C fixture (forward Euler)",
-        figures: fixture,
-        floor: None,
-        ratios: [1.0; 2],
-        counts: (2, 1),
-        size: std::fs::metadata(&fixture_library).map(|m| m.len()).ok(),
-        bare: None,
-    };
     let mut stepping = String::from(
-        "| FMU | inputs unchanged: fmi2DoStep(1 ms) [ns] | RHS evaluations per step | bare RHS evaluation [ns] | runtime's share | closed loop: fmi2SetReal(every input) + fmi2DoStep [ns] | of it fmi2SetReal [ns] | RHS evaluations per step | bare RHS evaluation [ns] | runtime's share of fmi2DoStep |\n\
-         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| FMU | inputs unchanged: fmi2DoStep(1 ms) [ns] | RHS evaluations per step | closed loop: fmi2SetReal(every input) + fmi2DoStep [ns] | of it fmi2SetReal [ns] | RHS evaluations per step |\n\
+         |---|---:|---:|---:|---:|---:|\n",
     );
     let mut lifecycle = String::from(
         "| FMU | fmi2GetFMUstate + fmi2SetFMUstate [ns] | values got / set per call | fmi2GetReal per value [ns] | vs the C fixture (its ns) | fmi2SetReal per value [ns] | vs the C fixture (its ns) | fmi2Instantiate + fmi2FreeInstance [ns] (wall) | first instance [KiB] (heap) | each further instance [B] (heap) | .so [KiB] |\n\
          |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
-    let show_bare = |bare: Option<f64>| bare.map_or("-".to_string(), |b| format!("{b:.1}"));
-    for row in std::iter::once(&fixture_row).chain(&rows) {
-        let (name, f, input_count, bare) = (row.name, &row.figures, row.counts.1, row.bare);
-        // fmi2SetReal's own time per call (from the lifecycle loop's time per value), to take
-        // out of the closed loop's pair of calls.
+    for row in &rows {
+        let (name, f, input_count) = (row.name, &row.figures, row.counts.1);
+        // fmi2SetReal's own time per call (from the lifecycle loop's time per value).
         let set_ns = f.get("set_real_ns") * input_count as f64;
-        let closed_loop_ns = f.get("do_step_set_ns") - set_ns;
         stepping += &format!(
-            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {name} | {} | {} | {} | {} | {} |\n",
             f.show("do_step_ns", 0),
             f.show("evaluations_per_step", 2),
-            show_bare(bare.map(|b| b.unchanged)),
-            runtime_share(
-                f.get("do_step_ns"),
-                f.get("evaluations_per_step"),
-                bare.map(|b| b.unchanged)
-            ),
             f.show("do_step_set_ns", 0),
             if input_count > 0 && set_ns >= 0.0 {
                 format!("{set_ns:.0}")
@@ -384,12 +316,6 @@ pub fn run(
                 "-".to_string()
             },
             f.show("evaluations_per_step_set", 2),
-            show_bare(bare.map(|b| b.closed_loop)),
-            runtime_share(
-                closed_loop_ns,
-                f.get("evaluations_per_step_set"),
-                bare.map(|b| b.closed_loop)
-            ),
         );
         lifecycle += &format!(
             "| {name} | {} | {} / {} | {} | {} | {} | {} | {} ({}) | {} ({}) | {} ({}) | {} |\n",
@@ -397,9 +323,9 @@ pub fn run(
             row.counts.0,
             row.counts.1,
             f.show("get_real_ns", 1),
-            row.against_floor("get_real_ns"),
+            f.show_against_floor("get_real_ns", row.compared),
             f.show("set_real_ns", 1),
-            row.against_floor("set_real_ns"),
+            f.show_against_floor("set_real_ns", row.compared),
             f.show("instantiate_ns", 0),
             f.show("instantiate_wall_ns", 0),
             f.show("first_rss_kib", 0),
@@ -417,34 +343,24 @@ pub fn run(
 
 #[cfg(test)]
 mod tests {
-    use super::{median, runtime_share, Figures};
+    use super::{median, Figures};
 
     #[test]
-    fn a_rows_figures_are_each_figures_median_over_the_rounds() {
-        let run = |get: f64, set: f64| {
-            Figures(
-                [("get_real_ns", get), ("set_real_ns", set)]
-                    .map(|(k, v)| (k.to_string(), v))
-                    .into(),
-            )
-        };
-        let runs = [run(3.0, 9.0), run(1.0, 7.0), run(2.0, 8.0)];
-        let both = Figures::median(&runs);
-        assert_eq!(
-            (both.get("get_real_ns"), both.get("set_real_ns")),
-            (2.0, 8.0)
+    fn a_ratio_to_the_fixture_is_the_median_of_the_rounds_ratios() {
+        // The second round ran 3x slower, the FMU and the fixture alike: its ratio is 2 too.
+        let f = Figures::parse(
+            "do_step_ns=12.5 get_real_ns=2,6,3 floor_get_real_ns=1,3,3 set_real_ns=4,1,2",
         );
+        assert_eq!(f.get("do_step_ns"), 12.5);
+        assert_eq!(f.get("get_real_ns"), 3.0);
+        // Of the medians it would be 3 / 3.
+        assert_eq!(f.against_floor("get_real_ns"), 2.0);
+        assert_eq!(f.show_against_floor("get_real_ns", true), "2.0x (3.0)");
+        assert_eq!(f.show_against_floor("get_real_ns", false), "1.0x");
+        // Not measured: no fixture's figure, no figure at all.
+        assert!(f.against_floor("set_real_ns").is_nan());
+        assert_eq!(f.show_against_floor("set_real_ns", true), "-");
+        assert_eq!(f.show("state_ns", 0), "-");
         assert!(median(Vec::new()).is_nan());
-    }
-
-    #[test]
-    fn the_runtime_share_is_the_step_beyond_its_evaluations() {
-        // 100 ns with 3 evaluations of 20 ns: 40 ns of the runtime's own.
-        assert_eq!(runtime_share(100.0, 3.0, Some(20.0)), "40 %");
-        assert_eq!(runtime_share(100.0, 0.0, Some(20.0)), "100 %");
-        // Nothing to compare with: no bare cost (a model without states), no step measured.
-        assert_eq!(runtime_share(100.0, 3.0, None), "-");
-        assert_eq!(runtime_share(-1.0, 3.0, Some(20.0)), "-");
-        assert_eq!(runtime_share(f64::NAN, 3.0, Some(20.0)), "-");
     }
 }

@@ -47,6 +47,6 @@ def test_every_generated_section_of_the_readme_has_a_writer():
                # examples/sweep_studies.py --update-readme, cargo xtask bench --update-readme
                "sweep-monte-carlo", "sweep-region-of-attraction", "sweep-throughput",
                # cargo xtask bench --update-readme (bench.rs, tests/support/bench_host_loop.py)
-               "bench-host-loop", "bench-native-stepping", "bench-native-lifecycle"}
+               "bench-host-loop", "bench-native-stepping", "bench-runtime-share", "bench-native-lifecycle"}
     present = set(readme_figures.sections(readme_figures.README.read_text()))
     assert present == written, f"sections without a writer: {present - written}; missing: {written - present}"

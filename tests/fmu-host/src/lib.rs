@@ -17,7 +17,9 @@ use std::time::Instant;
 
 use fmu_core::c_types::*;
 use fmu_core::solver::settings::{Method, SOLVER_VALUE_REFERENCE};
-use fmu_core::{Model, Slices};
+use fmu_core::Model;
+
+pub mod runtime_share;
 
 /// The 44 entry points of one FMU as function pointers, generated from fmu-core's table of
 /// the FMI 2.0 functions ([`fmu_core::fmi2_api`]).
@@ -61,7 +63,7 @@ macro_rules! do_step_bench {
         fn main() {
             $crate::print_do_step_timings::<$model>($crate::linked_fmi2!());
             $crate::print_environment_cost::<$model>($crate::linked_fmi2!());
-            $crate::print_bare_evaluation::<$model>($crate::linked_fmi2!());
+            $crate::runtime_share::print_runtime_share::<$model>($crate::linked_fmi2!());
         }
     };
 }
@@ -521,77 +523,6 @@ pub fn print_environment_cost<M: Model>(api: Fmi2) {
 /// Elsewhere the FMU does not switch environments (`fmu_core::fenv`): nothing to measure.
 #[cfg(not(target_arch = "x86_64"))]
 pub fn print_environment_cost<M: Model>(_api: Fmi2) {}
-
-/// What one bare right-hand-side evaluation costs on the states of the runs the native host
-/// times (`build-fmu/bench/native_host.c`: 10 000 steps of 1 ms from the start values, default
-/// solver and tolerance; once with the inputs at their start values, once with every input
-/// set before each step, alternating between its start value and 1e-3 more, a closed loop),
-/// as the line `BARE model ns ns_closed_loop`: the states (and inputs) of each step are
-/// recorded (untimed), then `derivatives` runs on each of them (median of 5 passes). `cargo
-/// xtask bench` subtracts evaluations x this cost from the time of a step: what remains is
-/// the runtime's own work. Nothing for a model without states.
-pub fn print_bare_evaluation<M: Model>(api: Fmi2) {
-    let decl = &M::DECLARATION;
-    if decl.states.is_empty() {
-        return;
-    }
-    let unchanged = bare_evaluation::<M>(api, false);
-    let closed_loop = bare_evaluation::<M>(api, true);
-    println!("BARE {} {unchanged:.2} {closed_loop:.2}", decl.name);
-}
-
-/// [`print_bare_evaluation`]'s time of one evaluation [ns] on the states of one run (with the
-/// inputs set before every step when `set_inputs`).
-fn bare_evaluation<M: Model>(api: Fmi2, set_inputs: bool) -> f64 {
-    const H: f64 = 1e-3;
-    const STEPS: usize = 10_000;
-    const REPEATS: usize = 5;
-    let decl = &M::DECLARATION;
-    let vrs: Vec<u32> = decl.states.iter().map(|s| s.value_reference).collect();
-    let input_vrs: Vec<u32> = decl.inputs.iter().map(|u| u.value_reference).collect();
-    let slave = initialized::<M>(api, Method::DEFAULT, decl.default_experiment.tolerance);
-    let start_inputs: Vec<f64> = decl.inputs.iter().map(|u| u.start).collect();
-    let changed_inputs: Vec<f64> = start_inputs.iter().map(|u| u + 1e-3).collect();
-    let (n, m) = (vrs.len(), input_vrs.len());
-    let mut states = vec![0.0; n * STEPS];
-    let mut inputs = vec![0.0; m.max(1) * STEPS];
-    for (k, (x, u)) in states
-        .chunks_exact_mut(n)
-        .zip(inputs.chunks_exact_mut(m.max(1)))
-        .enumerate()
-    {
-        let set = if set_inputs && k % 2 == 1 {
-            &changed_inputs
-        } else {
-            &start_inputs
-        };
-        if set_inputs {
-            assert_eq!(slave.set_real(&input_vrs, set), OK);
-        }
-        // The inputs the step's evaluations see (as they were over the step).
-        u[..m].copy_from_slice(set);
-        assert_eq!(slave.do_step(k as f64 * H, H), OK, "{:?}", slave.take_log());
-        assert_eq!(slave.get_real(&vrs, x), OK);
-    }
-    let parameters: Vec<f64> = decl.parameters.iter().map(|p| p.start).collect();
-    let mut dx = vec![0.0; n];
-    let mut times = Vec::new();
-    for _ in 0..REPEATS {
-        let start = Instant::now();
-        for (x, u) in states.chunks_exact(n).zip(inputs.chunks_exact(m.max(1))) {
-            M::slice_derivatives(
-                std::hint::black_box(&parameters),
-                std::hint::black_box(&u[..m]),
-                std::hint::black_box(x),
-                &mut dx,
-            );
-            std::hint::black_box(&mut dx);
-        }
-        times.push(start.elapsed().as_nanos() as f64 / STEPS as f64);
-    }
-    times.sort_by(f64::total_cmp);
-    times[REPEATS / 2]
-}
 
 /// The count in "... 1234 right-hand-side evaluations ..." of the terminate log line.
 pub fn evaluations_in(message: &str) -> Option<u64> {
