@@ -189,7 +189,9 @@ fn measured_label(python: &std::path::Path) -> Result<String, String> {
 
 /// Writes one generated section of the README (`readme_figures.py write`).
 fn write_section(python: &std::path::Path, name: &str, body: &str) -> Result<(), String> {
-    let file = target_dir().join(format!("bench/{name}.md"));
+    let dir = target_dir().join("bench");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let file = dir.join(format!("{name}.md"));
     std::fs::write(&file, body).map_err(|e| format!("{}: {e}", file.display()))?;
     run_command(
         Command::new(python)
