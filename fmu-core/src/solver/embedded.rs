@@ -214,6 +214,8 @@ impl EmbeddedRk {
         } else {
             &pairs[pairs.len() - 1..]
         };
+        // The work rows, fetched once for every trial (of a length known when `S` is).
+        let work = &mut held.work()[..WORK_ROWS * n];
         let mut attempts = 0u64;
         // The pair whose last trial was refused, or NONE: an index, not an Option, whose
         // undefined payload the optimizer may compare before its tag (valgrind's memcheck
@@ -261,7 +263,7 @@ impl EmbeddedRk {
                         end_derivative,
                         point,
                         statistics,
-                        held,
+                        work,
                     )
                 };
             }
@@ -277,8 +279,7 @@ impl EmbeddedRk {
                     std::mem::swap(&mut point.x, &mut self.next);
                     // First same as last: the end derivative starts the next step.
                     if end_derivative {
-                        point.derivative[..n]
-                            .copy_from_slice(&held.work()[stages * n..(stages + 1) * n]);
+                        point.derivative[..n].copy_from_slice(&work[stages * n..(stages + 1) * n]);
                     } else {
                         point.derivative_known = false;
                     }
@@ -305,7 +306,7 @@ impl EmbeddedRk {
                         };
                     carried.next_step[pair] = smaller(kept, f64::MAX);
                     if s_next >= target {
-                        held.clear();
+                        // No step is held yet (cleared above): the last one's polynomial.
                         if s_next > target {
                             self.dense::<S>(tableau, f, (at, s_next), point, statistics, held);
                         }
@@ -329,7 +330,8 @@ impl EmbeddedRk {
     }
 
     /// One step from `point` to `s_next` into `self.next`, with the stage derivatives in
-    /// rows of the work array (the derivative at the end too when `end_derivative`).
+    /// rows of `work` ([`WORK_ROWS`] rows; the derivative at the end too when
+    /// `end_derivative`).
     /// Returns the error norm, or `None` when the new state, its derivative or the error is
     /// not finite (checked once: a non-finite stage spreads into them).
     #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
@@ -343,14 +345,14 @@ impl EmbeddedRk {
         end_derivative: bool,
         point: &Point,
         statistics: &mut Statistics,
-        held: &mut Held,
+        work: &mut [f64],
     ) -> Option<f64> {
         let n = S::of(point.x.len());
         let x = &point.x[..n];
         let dt = s_next - at;
         let stages = tableau.b.len();
         let EmbeddedRk { nominals, next } = self;
-        let (k, scratch) = held.work().split_at_mut(STAGE * n);
+        let (k, scratch) = work.split_at_mut(STAGE * n);
         let (stage, error3) = scratch[..2 * n].split_at_mut(n);
         let (nominals, next) = (&nominals[..n], &mut next[..n]);
         k[..n].copy_from_slice(&point.derivative[..n]);
