@@ -124,7 +124,7 @@ pub struct EmbeddedRk {
 impl Tableau {
     /// The controller's factor `SAFETY * error^(-1/(q+1))`, not above `MAX_FACTOR`: no root
     /// is taken where the bound applies (steps far shorter than the error allows), and no
-    /// `powf` for the pairs `auto` takes most (a cube root for the 3rd-order pairs, three
+    /// `powf` for the pairs `auto` takes most (a [`cube_root`] for the 3rd-order pairs, three
     /// square roots for DOP853's eighth root).
     #[inline]
     fn growth(&self, error: f64) -> f64 {
@@ -133,7 +133,7 @@ impl Tableau {
             return MAX_FACTOR;
         }
         let root = match order {
-            3 => error.cbrt(),
+            3 => cube_root(error),
             8 => error.sqrt().sqrt().sqrt(),
             _ => error.powf(1.0 / order as f64),
         };
@@ -608,6 +608,24 @@ fn choose(pairs: &[usize], proposals: &[f64; PAIR_COUNT], remaining: f64, landin
     best.0
 }
 
+/// The cube root of `x` (finite, above `GROWTH_BOUND[3]`) to about 2e-14 relative, for a
+/// step size (which needs a few digits): a first guess from the bits (a third of the
+/// exponent), refined by two Halley iterations (cubic convergence: 3e-2, 2e-5, 2e-14). A
+/// third of libm's correctly rounded `cbrt`'s instructions, which a closed loop takes on
+/// nearly every step. Above 1e300, where `x + 2 y^3` would overflow, `cbrt` itself.
+#[inline(always)]
+fn cube_root(x: f64) -> f64 {
+    if x > 1e300 {
+        return x.cbrt();
+    }
+    let mut y = f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
+    for _ in 0..2 {
+        let y3 = y * y * y;
+        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+    }
+    y
+}
+
 /// The smaller of `a` and `b`, neither NaN (a comparison, without `f64::min`'s NaN rules): the
 /// step sizes are never NaN.
 #[inline(always)]
@@ -667,5 +685,26 @@ fn combine(out: &mut [f64], x: &[f64], dt: f64, weights: &[f64], k: &[f64]) {
     let x = &x[..out.len()];
     for i in 0..out.len() {
         out[i] = x[i] + dt * out[i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cube_root_is_libms_to_the_digits_a_step_size_needs_at_every_magnitude() {
+        let mut x = GROWTH_BOUND[3];
+        while x < f64::MAX / 1.37 {
+            let (fast, exact) = (cube_root(x), x.cbrt());
+            assert!(
+                (fast / exact - 1.0).abs() < 5e-14,
+                "{x:e}: {fast} vs {exact}"
+            );
+            x *= 1.37;
+        }
+        for x in [1.0, 8.0, 1e300, 1.0000001e300, f64::MAX] {
+            assert!((cube_root(x) / x.cbrt() - 1.0).abs() < 5e-14, "{x:e}");
+        }
     }
 }
