@@ -984,7 +984,10 @@ impl<M: Model> Instance<M> {
             point
         };
         let outputs = M::DECLARATION.outputs.len();
-        if !(all_finite(&v.states[..n]) && all_finite(&v.outputs[..outputs])) {
+        // States at the integrator's point are finite; answered from a polynomial, they are
+        // checked (a sum of finite coefficients may overflow).
+        let states_finite = self.integrator.is_at(reached) || all_finite(&v.states[..n]);
+        if !(states_finite && all_finite(&v.outputs[..outputs])) {
             let bad = self.first_non_finite().unwrap_or_default();
             self.back_to_step_start(back_to, before, discarded.state);
             let reached = start_time + reached;

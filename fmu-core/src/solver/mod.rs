@@ -354,10 +354,16 @@ impl Integrator {
         result.map_err(|failure| failure.shifted(t0))
     }
 
+    /// Whether the integrator's point is where the caller is, at `s`: the caller's state is
+    /// then the point's, which is finite (the caller's states are, and no step accepts a
+    /// state that is not), unlike one answered from a held step's polynomial.
+    pub fn is_at(&self, s: f64) -> bool {
+        self.live && self.point.at == s
+    }
+
     /// The derivative at the integrator's point when that is where the caller is, at `s`.
     pub fn derivative_at(&self, s: f64) -> Option<&[f64]> {
-        (self.live && self.point.derivative_known && self.point.at == s)
-            .then_some(&self.point.derivative[..])
+        (self.is_at(s) && self.point.derivative_known).then_some(&self.point.derivative[..])
     }
 
     /// The derivative at the integrator's point, while it continues the caller's trajectory.
