@@ -15,7 +15,7 @@ from .description import Target, load
 from .metrics import parse as parse_metric
 from .samples import SampleError, Samples, generate, parse_vary, read_csv, write_csv
 from .simulate import Plan, Runner
-from .sweep import Report, run_sweep
+from .sweep import Report, SweepStopped, run_sweep
 
 __all__ = [
     "Plan",
@@ -23,6 +23,7 @@ __all__ = [
     "Runner",
     "SampleError",
     "Samples",
+    "SweepStopped",
     "Target",
     "generate",
     "load",

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import SampleError, generate, load, parse_metric, parse_vary, read_csv, run_sweep, write_csv
+from . import SampleError, SweepStopped, generate, load, parse_metric, parse_vary, read_csv, run_sweep, write_csv
 from .samples import METHODS
 from .simulate import Plan
 
@@ -51,6 +51,8 @@ def main(argv=None) -> int:
     where.add_argument("--serial", action="store_true", help="no dask: every sample in this process")
     run.add_argument("--chunk-size", type=int, help="samples per dask task (default: shrinking chunks, about a dozen tasks for two workers)")
     run.add_argument("--resume", action="store_true", help="run only the samples missing from --out")
+    run.add_argument("--no-workers-timeout", type=float, default=60.0, metavar="SECONDS",
+                     help="end the sweep (resumable) when the cluster has had no worker this long (default 60)")
     run.add_argument("--skip-refused", action="store_true",
                      help="record refused samples as status 'refused' and run the rest")
     run.add_argument("--no-progress", action="store_true")
@@ -87,13 +89,16 @@ def main(argv=None) -> int:
             target, read_csv(args.samples), plan, args.out,
             serial=args.serial, workers=args.workers, scheduler=args.scheduler,
             chunk_size=args.chunk_size, resume=args.resume, skip_refused=args.skip_refused,
-            progress=not args.no_progress,
+            progress=not args.no_progress, no_workers_timeout=args.no_workers_timeout,
         )
         print(report.line())
         return 0
     except SampleError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except SweepStopped as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
     except (ValueError, OSError, KeyError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

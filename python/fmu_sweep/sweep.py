@@ -16,19 +16,26 @@
 - Resume: finished rows are flushed as they arrive to ``<out>.partial/`` (one small Parquet
   file each batch) and merged into ``<out>`` at the end; ``resume=True`` reads both and runs
   only the samples missing from them, after checking that their inputs are the same.
+- Never waiting forever: a cluster left without workers (a LocalCluster whose nannies gave
+  up, a cluster whose workers left) ends the sweep after ``no_workers_timeout`` seconds with
+  ``SweepStopped``, which names the samples done; they are flushed, and ``--resume`` runs
+  the rest.
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
 import pickle
+import queue
 import shutil
 import sys
 import tempfile
 import time
 import zipfile
+from concurrent.futures import CancelledError
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -61,6 +68,19 @@ class Report:
             f"{self.out.name}: {sum(self.counts.values())} samples ({counts}); ran {self.ran} in "
             f"{self.seconds:.1f} s on {self.workers} worker(s) ({rate:.1f} runs/s), {self.skipped} already done"
         )
+
+
+class SweepStopped(RuntimeError):
+    """The sweep ended before every sample ran (its cluster can run nothing more); ``done``:
+    the samples whose rows are kept (flushed, for ``--resume``)."""
+
+    def __init__(self, text: str, done: list[int]):
+        super().__init__(text)
+        self.done = done
+
+
+class _ClusterLost(Exception):
+    """Raised by ``_Cluster``: the cluster can run none of the tasks left (the reason)."""
 
 
 class SweepPlugin(WorkerPlugin):
@@ -253,6 +273,19 @@ def _exception_row(sample: int, error: BaseException) -> dict:
     return row
 
 
+def _result(future, timeout: float):
+    """(the task's result, None) or (None, the exception it raised); TimeoutError while
+    it has not finished (not to be confused with a TimeoutError the task raised)."""
+    try:
+        return future.result(timeout=timeout), None
+    except TimeoutError:
+        if future.status != "error":
+            raise
+        return None, future.exception()
+    except Exception as error:  # noqa: BLE001 - given to the caller, per chunk
+        return None, error
+
+
 def run_sweep(
     target: Target,
     samples: Samples,
@@ -268,12 +301,15 @@ def run_sweep(
     skip_refused: bool = False,
     progress: bool = True,
     on_result=None,
+    no_workers_timeout: float = 60.0,
 ) -> Report:
     """Runs every sample not yet in ``out`` and writes ``out``; raises SampleError, before
     any run, when a sample is refused (unless ``skip_refused``: then it is a ``refused`` row).
 
     The checks and the runs happen in the same place: serially on one Runner, or on the
-    cluster in two phases (every check has come back before the first run is sent)."""
+    cluster in two phases (every check has come back before the first run is sent). A
+    cluster without any worker for ``no_workers_timeout`` seconds ends the sweep with
+    SweepStopped, the rows done so far flushed for ``resume``."""
     for metric in plan.metrics:
         if target.resolve(metric.variable) is None:
             raise SampleError([f"metric '{metric.text}': no variable '{metric.variable}' in {target.name}"])
@@ -282,9 +318,13 @@ def run_sweep(
             raise SampleError([f"trajectory '{name}': no variable of that name in {target.name}"])
     if not (plan.step > 0 and plan.stop_time > 0 and math.isfinite(plan.stop_time)):
         raise SampleError([f"--stop-time {plan.stop_time} and --step {plan.step} must be positive"])
-    where = _Here(target, samples, plan) if serial else _Cluster(target, samples, plan, workers, scheduler, client, chunk_size)
+    where = _Here(target, samples, plan) if serial else _Cluster(
+        target, samples, plan, workers, scheduler, client, chunk_size, no_workers_timeout)
     try:
-        problems = check(target, samples, where.refusals)
+        try:
+            problems = check(target, samples, where.refusals)
+        except _ClusterLost as lost:
+            raise SweepStopped(f"{lost}. Stopped during the checks, before any run.", []) from None
         refused: dict[int, str] = {}
         if problems and not skip_refused:
             raise SampleError(problems)
@@ -311,6 +351,8 @@ def run_sweep(
         try:
             if todo:
                 where.run(todo, take)
+        except _ClusterLost as lost:
+            raise SweepStopped(_stopped_text(lost, store), sorted(store.rows)) from None
         finally:
             bar.close()
             store.flush()
@@ -324,6 +366,24 @@ def run_sweep(
         counts[row["status"]] = counts.get(row["status"], 0) + 1
     return Report(Path(out), counts, len(todo), skipped, seconds, workers_used,
                   {i: r["status"] for i, r in store.rows.items()})
+
+
+def _stopped_text(lost: _ClusterLost, store: _Store) -> str:
+    done, total = sorted(store.rows), len(store.samples)
+    return (f"{lost}. Stopped with {len(done)} of {total} samples done ({_ranges(done) or 'none'}), "
+            f"kept in {store.partial}; the same command with --resume runs the other {total - len(done)}.")
+
+
+def _ranges(numbers: list[int], most: int = 10) -> str:
+    """Sorted numbers as runs, '0-5, 9, 12-14'; after ``most`` runs, '...'."""
+    runs: list[list[int]] = []
+    for n in numbers:
+        if runs and n == runs[-1][1] + 1:
+            runs[-1][1] = n
+        else:
+            runs.append([n, n])
+    text = [f"{a}-{b}" if b > a else f"{a}" for a, b in runs[:most]]
+    return ", ".join(text + ["..."] * (len(runs) > most))
 
 
 class _Here:
@@ -412,9 +472,10 @@ class _Cluster:
     """On dask: started on first use (a LocalCluster, the scheduler given, or the client
     given); the checks, then the runs, each as tasks of a few samples."""
 
-    def __init__(self, target, samples, plan, workers, scheduler, client, chunk_size):
+    def __init__(self, target, samples, plan, workers, scheduler, client, chunk_size, no_workers_timeout):
         self.target, self.samples, self.plan = target, samples, plan
         self.n_workers, self.scheduler, self.chunk_size = workers, scheduler, chunk_size
+        self.no_workers_timeout = no_workers_timeout
         self.client, self.own_client, self.cluster = client, client is None, None
         self.name = None
         self.workers = 1
@@ -474,8 +535,10 @@ class _Cluster:
         they finish. The samples of a chunk whose workers kept dying (dask's KilledWorker)
         are tried again at the end, one at a time with nothing else in flight, so that only
         a sample that kills its worker on its own gives KilledWorker (a sample that was only
-        queued beside the one that crashed gives its result like any other)."""
-        from distributed import KilledWorker, as_completed
+        queued beside the one that crashed gives its result like any other). Raises
+        _ClusterLost when the cluster can run none of them any more."""
+        from distributed import KilledWorker
+        from distributed.scheduler import NoValidWorkerError, NoWorkerError
 
         keys = {}
 
@@ -492,21 +555,53 @@ class _Cluster:
         def outcome(future):
             chunk = keys.pop(future.key)
             try:
-                return chunk, pickle.loads(future.result())
-            except Exception as error:  # noqa: BLE001 - given to the caller, per chunk
-                return chunk, error
+                result, error = self._waiting(functools.partial(_result, future))
             finally:
                 future.release()
+            if isinstance(error, (NoWorkerError, NoValidWorkerError)):  # its no-workers-timeout
+                raise _ClusterLost(f"dask's scheduler gave up waiting for a worker ({error})")
+            if isinstance(error, CancelledError):
+                raise _ClusterLost(f"dask cancelled the sweep's tasks ({error})")
+            return chunk, error if error is not None else pickle.loads(result)
+
+        def finished(futures):
+            done = queue.SimpleQueue()
+            for future in futures:
+                future.add_done_callback(done.put)
+            for _ in futures:
+                yield self._waiting(done.get)
 
         suspects: list[int] = []
-        for future in as_completed(submit(chunks, tag)):
+        for future in finished(submit(chunks, tag)):
             chunk, result = outcome(future)
             if isinstance(result, KilledWorker):
                 suspects.extend(chunk)
             else:
                 yield chunk, result
         for i in sorted(suspects):
-            yield outcome(submit([[i]], f"{tag}-alone")[0])
+            yield outcome(next(finished(submit([[i]], f"{tag}-alone"))))
+
+    def _waiting(self, wait):
+        """``wait(timeout=seconds)`` again until it returns (a future that finishes, then its
+        result, fetched from the worker that ran it: if that worker dies first, dask runs the
+        task again). A cluster without any worker for ``no_workers_timeout`` seconds
+        meanwhile raises _ClusterLost, where dask would wait forever (its scheduler's
+        ``no-workers-timeout`` is off by default, and a cluster's scheduler is its owner's to
+        configure): a LocalCluster is left without workers when a worker dies while its
+        nanny restarts it (the nanny gives up), a cluster when its workers leave. The
+        scheduler is asked for its workers after each second without anything."""
+        alone_since = None  # when the scheduler was first seen without workers
+        while True:
+            try:
+                return wait(timeout=min(1.0, self.no_workers_timeout / 4))
+            except (queue.Empty, TimeoutError):
+                pass
+            if self.client.scheduler_info(n_workers=0)["n_workers"]:
+                alone_since = None
+            elif alone_since is None:
+                alone_since = time.monotonic()
+            elif time.monotonic() - alone_since >= self.no_workers_timeout:
+                raise _ClusterLost(f"no dask worker for {self.no_workers_timeout:g} s")
 
     def close(self):
         try:

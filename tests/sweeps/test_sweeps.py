@@ -10,16 +10,20 @@ system tests hold to libcosim and Ecos. Stop times are short: the point is the m
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import os
 import signal
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
+from distributed import WorkerPlugin
 
 import fmu_sweep
 from fmu_sweep import Plan, SampleError, Samples, parse_metric, run_sweep
@@ -145,31 +149,53 @@ def test_a_worker_killed_in_the_middle_of_a_sweep_loses_no_sample(pendulum_loop,
     assert_bitwise_equal(tmp_path / "serial.parquet", tmp_path / "dask.parquet")
 
 
-class Poison:
-    """A worker plugin that kills its worker process whenever it starts a run task holding
-    sample 3, as a model that crashes in its run would (its check, an initialization,
-    passes). Killing the check tasks too doubled the worker deaths to 8, and once in four
-    runs on a quiet machine a restarted worker died while its nanny was still starting it,
-    the nanny gave up and the cluster was left without workers (a dask race, not the sweep's)."""
+class Poison(WorkerPlugin):
+    """In each worker process it wraps the sweep's tasks named (``check_chunk``,
+    ``run_chunk``) so that a task holding sample 3 kills the process, as a model that crashes
+    there would, but only once the worker's nanny has finished starting it: a worker that
+    dies while its nanny starts it makes the nanny give up (dask closes it), which would
+    leave the cluster without workers (the no-workers test below). A worker sets its plugins
+    up before it takes any task."""
 
     name = "poison-sample-3"
 
+    def __init__(self, tasks: tuple[str, ...]):
+        self.tasks = tasks
+
     def setup(self, worker):
-        pass
+        from fmu_sweep import sweep
 
-    def transition(self, key, start, finish, **kwargs):
-        first, count = (int(x) for x in str(key).rsplit("-", 2)[1:])
-        if finish == "executing" and "-check-" not in str(key) and first <= 3 < first + count:
-            os._exit(1)
+        self.originals = {name: getattr(sweep, name) for name in self.tasks}
+        for name, task in self.originals.items():
+            setattr(sweep, name, functools.partial(poisoned, task))
+
+    def teardown(self, worker):
+        from fmu_sweep import sweep
+
+        for name, task in self.originals.items():
+            setattr(sweep, name, task)
 
 
-def test_a_sample_that_kills_every_worker_it_runs_on_is_recorded_as_crashed(pendulum_loop, cluster, tmp_path):
-    from distributed import Client, WorkerPlugin
+def poisoned(task, plugin_name, numbers, values):
+    if 3 in numbers:
+        from distributed import get_client, get_worker
+
+        me = get_worker().address
+        while not get_client().run(lambda dask_worker: dask_worker.worker_address == me, workers=[me], nanny=True)[me]:
+            time.sleep(0.05)
+        os._exit(1)
+    return task(plugin_name, numbers, values)
+
+
+@pytest.mark.parametrize("crashes_in", [("run_chunk",), ("check_chunk", "run_chunk")], ids=["run", "check and run"])
+def test_a_sample_that_kills_every_worker_it_runs_on_is_recorded_as_crashed(pendulum_loop, cluster, crashes_in, tmp_path):
+    """A model that crashes in its run, or already in the check before the runs (then its
+    run crashes too): the sample is ``crashed``, not refused, and the rest complete."""
+    from distributed import Client
 
     samples = pendulum_samples(pendulum_loop, 8)
     with Client(cluster) as client:
-        plugin = type("PoisonPlugin", (Poison, WorkerPlugin), {})()
-        client.register_plugin(plugin, name=Poison.name)
+        client.register_plugin(Poison(crashes_in), name=Poison.name)
         try:
             report = run_sweep(pendulum_loop, samples, PLAN, tmp_path / "out.parquet", client=client,
                                chunk_size=2, progress=False)
@@ -179,8 +205,68 @@ def test_a_sample_that_kills_every_worker_it_runs_on_is_recorded_as_crashed(pend
     assert rows["sample"] == list(range(8))
     assert report.counts == {"ok": 7, "crashed": 1}
     assert rows["status"][3] == "crashed" and "died" in rows["message"][3]
-    # Sample 2 shared the first task with sample 3; it ran on its own after the split.
+    # Sample 2 shared the first task with sample 3 (in both phases: the checks are two per
+    # task here); it ran on its own after the split.
     assert rows["status"][2] == "ok" and math.isfinite(rows["max_abs(pendulum.q2)"][2])
+
+
+@pytest.mark.parametrize("noticed_by", ["the sweep", "the scheduler"])
+def test_a_cluster_left_without_workers_ends_the_sweep_and_keeps_every_finished_row(
+        pendulum_loop, cluster, noticed_by, tmp_path):
+    """A worker that dies while its nanny restarts it makes the nanny give up (dask closes
+    it, "nanny-instantiate-failed"): a LocalCluster can be left without workers, where dask
+    waits forever. Here the one nanny of a cluster is closed that way after the third row.
+    The sweep ends, within a bound, with SweepStopped naming the samples done, their rows
+    flushed; noticed by the sweep itself (no worker for ``no_workers_timeout``) or by a
+    scheduler whose owner set dask's ``no-workers-timeout`` (its tasks fail with
+    NoWorkerError, which must not become rows). ``resume`` on a cluster with workers then
+    runs the rest: the serial results, bitwise."""
+    import dask
+    from distributed import Client
+
+    samples = pendulum_samples(pendulum_loop, 24, discard_at=[20])
+    run_sweep(pendulum_loop, samples, PLAN, tmp_path / "serial.parquet", serial=True, progress=False)
+    scheduler_timeout = {"distributed.scheduler.no-workers-timeout": "1s"} if noticed_by == "the scheduler" else {}
+    with dask.config.set(scheduler_timeout):
+        lonely = local_cluster(1)
+    out, seen, ended = tmp_path / "dask.parquet", [], []
+
+    def lose_the_worker(row):
+        seen.append(row["sample"])
+        if len(seen) == 3:
+            (nanny,) = lonely.workers.values()
+            lonely.sync(nanny.close, reason="nanny-instantiate-failed")
+
+    def sweep():
+        try:
+            run_sweep(pendulum_loop, samples, PLAN, out, client=client, chunk_size=1, progress=False,
+                      on_result=lose_the_worker, no_workers_timeout=2 if noticed_by == "the sweep" else 600)
+        except fmu_sweep.SweepStopped as stopped:
+            ended.append(stopped)
+        else:
+            ended.append(None)
+
+    with Client(lonely) as client:
+        running = threading.Thread(target=sweep, daemon=True)
+        running.start()
+        running.join(timeout=60)  # 2 s without workers, checked every 0.5 s: ends in a few s
+        hung = running.is_alive()
+    lonely.close()  # a sweep still waiting gets its tasks cancelled
+    running.join(timeout=60)
+    assert not hung, "the sweep still waited 60 s after its cluster lost its last worker"
+    (stopped,) = ended
+    assert stopped is not None, "the sweep ended with every sample as a row, not stopped"
+    done = stopped.done
+    assert done == sorted(seen) and 3 <= len(done) < 24
+    text = str(stopped)
+    assert ("no dask worker for 2 s" if noticed_by == "the sweep" else "scheduler gave up waiting for a worker") in text
+    assert f"{len(done)} of 24 samples done" in text and "--resume" in text
+    kept = pq.read_table(out.with_name(out.name + ".partial")).to_pydict()
+    assert sorted(kept["sample"]) == done, "every finished row is flushed, and only those"
+    with Client(cluster) as client:
+        report = run_sweep(pendulum_loop, samples, PLAN, out, client=client, resume=True, progress=False)
+    assert (report.skipped, report.ran) == (len(done), 24 - len(done))
+    assert_bitwise_equal(tmp_path / "serial.parquet", out)
 
 
 def refusals(target, columns, rows) -> list[str]:
