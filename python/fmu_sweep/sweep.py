@@ -16,14 +16,15 @@
 - Resume: finished rows are flushed as they arrive to ``<out>.partial/`` (one small Parquet
   file each batch) and merged into ``<out>`` at the end; ``resume=True`` reads both and runs
   only the samples missing from them, after checking that their inputs are the same.
-- Never waiting forever: a cluster left without workers (a LocalCluster whose nannies gave
-  up, a cluster whose workers left) ends the sweep after ``no_workers_timeout`` seconds with
+- Never waiting forever: a cluster left without workers (its workers left, or its nannies
+  closed) ends the sweep after ``no_workers_timeout`` seconds with
   ``SweepStopped``, which names the samples done; they are flushed, and ``--resume`` runs
   the rest.
 """
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import math
@@ -438,34 +439,41 @@ def _chunks(todo: list[int], n_workers: int, size: int | None) -> list[list[int]
     return out
 
 
-# dask settings for the LocalCluster a sweep starts: on a 2-core machine the workers' own
-# event loops (the statistical profiler every 10 ms, the loop-health tick every 20 ms, the
-# system and memory monitors) and the scheduler's took about 90 ms of CPU per second idle,
-# 4.5 % of the cores the runs share; with these, about 13 ms.
+# dask settings for the LocalCluster a sweep starts, held while it lives. On a 2-core
+# machine the workers' own event loops (the statistical profiler every 10 ms, the
+# loop-health tick every 20 ms, the system and memory monitors) and the scheduler's took
+# about 90 ms of CPU per second idle, 4.5 % of the cores the runs share; with these, about
+# 13 ms. And a LocalCluster closes a worker's nanny for good when, 15 s after that worker
+# left, no worker of its name is back (dask's lost-worker-timeout, meant for lost batch
+# jobs): a worker that keeps dying (a sample that crashes it) can be between restarts then,
+# and the cluster shrinks, to no worker at all.
 LEAN_LOCAL_CLUSTER = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.deploy.lost-worker-timeout": "100 days",
 }
 
 
+@contextlib.contextmanager
 def local_cluster(n_workers: int | None = None):
-    """The LocalCluster a sweep starts when given no scheduler: one single-threaded worker
-    process per core (or ``n_workers``), no dashboard, the lean settings above."""
+    """The LocalCluster a sweep starts when given no scheduler, while the ``with`` lasts:
+    one single-threaded worker process per core (or ``n_workers``), no dashboard, the
+    settings above."""
     import logging
 
     import dask
     from distributed import LocalCluster
 
-    with dask.config.set(LEAN_LOCAL_CLUSTER):
-        return LocalCluster(
-            n_workers=n_workers or os.cpu_count() or 1,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
+    with dask.config.set(LEAN_LOCAL_CLUSTER), LocalCluster(
+        n_workers=n_workers or os.cpu_count() or 1,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    ) as cluster:
+        yield cluster
 
 
 class _Cluster:
@@ -477,6 +485,7 @@ class _Cluster:
         self.n_workers, self.scheduler, self.chunk_size = workers, scheduler, chunk_size
         self.no_workers_timeout = no_workers_timeout
         self.client, self.own_client, self.cluster = client, client is None, None
+        self.own_cluster = contextlib.ExitStack()
         self.name = None
         self.workers = 1
 
@@ -490,21 +499,23 @@ class _Cluster:
                 self.client = Client(self.scheduler)
                 self.client.upload_file(_package_zip())
             else:
-                self.cluster = local_cluster(self.n_workers)
+                self.cluster = self.own_cluster.enter_context(local_cluster(self.n_workers))
                 self.client = Client(self.cluster)
         name = f"fmu-sweep-{self.target.digest}-{os.getpid()}-{time.time_ns()}"
         self.client.register_plugin(SweepPlugin(name, self.target, self.samples.columns, self.plan), name=name)
         self.name = name
-        self.workers = max(1, len(self.client.scheduler_info().get("workers", {})))
+        self.workers = max(1, self.client.scheduler_info(n_workers=0)["n_workers"])
 
     def refusals(self, rows: list[int]) -> list:
-        """Every check on the workers, in about two tasks per worker (a check is an
-        initialization, well under a millisecond: more tasks would cost the client more
-        than they balance); all come back before anything runs."""
+        """Every check on the workers, one task per worker (at most 500 checks each): a
+        check is an initialization, well under a millisecond, and dask costs a few
+        milliseconds of CPU per task on the cores the workers share (a second task per
+        worker balanced nothing: a worker takes two tasks at once); all come back before
+        anything runs."""
         from distributed import KilledWorker
 
         self._start()
-        size = min(500, math.ceil(len(rows) / (2 * self.workers)))
+        size = min(500, math.ceil(len(rows) / self.workers))
         found = {}
         for chunk, result in self._results(check_chunk, _chunks(rows, self.workers, size), "check"):
             if isinstance(result, KilledWorker):
@@ -587,9 +598,10 @@ class _Cluster:
         task again). A cluster without any worker for ``no_workers_timeout`` seconds
         meanwhile raises _ClusterLost, where dask would wait forever (its scheduler's
         ``no-workers-timeout`` is off by default, and a cluster's scheduler is its owner's to
-        configure): a LocalCluster is left without workers when a worker dies while its
-        nanny restarts it (the nanny gives up), a cluster when its workers leave. The
-        scheduler is asked for its workers after each second without anything."""
+        configure): a cluster whose workers left or whose nannies closed (a LocalCluster
+        not made by ``local_cluster`` closes the nanny of a worker that keeps dying, see
+        LEAN_LOCAL_CLUSTER). The scheduler is asked for its workers after each second
+        without anything."""
         alone_since = None  # when the scheduler was first seen without workers
         while True:
             try:
@@ -614,5 +626,4 @@ class _Cluster:
         finally:
             if self.own_client and self.client is not None:
                 self.client.close()
-            if self.cluster is not None:
-                self.cluster.close()
+            self.own_cluster.close()

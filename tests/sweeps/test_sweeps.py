@@ -62,14 +62,13 @@ def pendulum_samples(target, count: int, discard_at=()) -> Samples:
 
 @pytest.fixture(scope="module")
 def cluster():
-    """Two worker processes. A task is given up (KilledWorker) after its second dead worker,
-    so that the crash test does not wait for dask's default of four."""
+    """Two worker processes, the LocalCluster a sweep starts by itself. A task is given up
+    (KilledWorker) after its second dead worker, so that the crash test does not wait for
+    dask's default of four."""
     import dask
 
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
-        cluster = local_cluster(2)  # the LocalCluster a sweep starts by itself
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}), local_cluster(2) as cluster:
         yield cluster
-        cluster.close()
 
 
 def table(path: Path) -> dict[str, list]:
@@ -152,10 +151,11 @@ def test_a_worker_killed_in_the_middle_of_a_sweep_loses_no_sample(pendulum_loop,
 class Poison(WorkerPlugin):
     """In each worker process it wraps the sweep's tasks named (``check_chunk``,
     ``run_chunk``) so that a task holding sample 3 kills the process, as a model that crashes
-    there would, but only once the worker's nanny has finished starting it: a worker that
-    dies while its nanny starts it makes the nanny give up (dask closes it), which would
-    leave the cluster without workers (the no-workers test below). A worker sets its plugins
-    up before it takes any task."""
+    there would, but only once the worker's nanny has finished starting it (a worker that
+    dies while its nanny starts it takes another way through dask's nanny, not this test's
+    subject). A worker sets its plugins up before it takes any task. Eight workers die in a
+    test: with dask's lost-worker-timeout (15 s) the LocalCluster would close the nanny of a
+    worker that is between restarts when the 15 s end, which ``local_cluster`` turns off."""
 
     name = "poison-sample-3"
 
@@ -205,17 +205,16 @@ def test_a_sample_that_kills_every_worker_it_runs_on_is_recorded_as_crashed(pend
     assert rows["sample"] == list(range(8))
     assert report.counts == {"ok": 7, "crashed": 1}
     assert rows["status"][3] == "crashed" and "died" in rows["message"][3]
-    # Sample 2 shared the first task with sample 3 (in both phases: the checks are two per
-    # task here); it ran on its own after the split.
+    # Sample 2 shared a task with sample 3 (in both phases: the checks are four per task
+    # here); it ran on its own after the split.
     assert rows["status"][2] == "ok" and math.isfinite(rows["max_abs(pendulum.q2)"][2])
 
 
 @pytest.mark.parametrize("noticed_by", ["the sweep", "the scheduler"])
 def test_a_cluster_left_without_workers_ends_the_sweep_and_keeps_every_finished_row(
         pendulum_loop, cluster, noticed_by, tmp_path):
-    """A worker that dies while its nanny restarts it makes the nanny give up (dask closes
-    it, "nanny-instantiate-failed"): a LocalCluster can be left without workers, where dask
-    waits forever. Here the one nanny of a cluster is closed that way after the third row.
+    """A cluster can lose its last worker for good (its nannies closed, its workers left),
+    where dask waits forever. Here the one nanny of a cluster is closed after the third row.
     The sweep ends, within a bound, with SweepStopped naming the samples done, their rows
     flushed; noticed by the sweep itself (no worker for ``no_workers_timeout``) or by a
     scheduler whose owner set dask's ``no-workers-timeout`` (its tasks fail with
@@ -227,15 +226,13 @@ def test_a_cluster_left_without_workers_ends_the_sweep_and_keeps_every_finished_
     samples = pendulum_samples(pendulum_loop, 24, discard_at=[20])
     run_sweep(pendulum_loop, samples, PLAN, tmp_path / "serial.parquet", serial=True, progress=False)
     scheduler_timeout = {"distributed.scheduler.no-workers-timeout": "1s"} if noticed_by == "the scheduler" else {}
-    with dask.config.set(scheduler_timeout):
-        lonely = local_cluster(1)
     out, seen, ended = tmp_path / "dask.parquet", [], []
 
     def lose_the_worker(row):
         seen.append(row["sample"])
         if len(seen) == 3:
             (nanny,) = lonely.workers.values()
-            lonely.sync(nanny.close, reason="nanny-instantiate-failed")
+            lonely.sync(nanny.close)
 
     def sweep():
         try:
@@ -246,13 +243,12 @@ def test_a_cluster_left_without_workers_ends_the_sweep_and_keeps_every_finished_
         else:
             ended.append(None)
 
-    with Client(lonely) as client:
+    with dask.config.set(scheduler_timeout), local_cluster(1) as lonely, Client(lonely) as client:
         running = threading.Thread(target=sweep, daemon=True)
         running.start()
         running.join(timeout=60)  # 2 s without workers, checked every 0.5 s: ends in a few s
         hung = running.is_alive()
-    lonely.close()  # a sweep still waiting gets its tasks cancelled
-    running.join(timeout=60)
+    running.join(timeout=60)  # a sweep still waiting: its tasks were cancelled with the cluster
     assert not hung, "the sweep still waited 60 s after its cluster lost its last worker"
     (stopped,) = ended
     assert stopped is not None, "the sweep ended with every sample as a row, not stopped"
