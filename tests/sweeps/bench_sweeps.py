@@ -40,15 +40,19 @@ SSP_DIR = Path(os.environ.get("SSP_DIR", ROOT / "target" / "ssp"))
 
 
 def cases():
+    """Sweeps of about 8 s serially on the 2-core VM, 600 and 2000 runs (the issue's own
+    example is 2000 runs): a sweep's fixed cost, printed on its own line, then weighs in the
+    ratio about what it weighs in a real sweep (with 240 and 800 runs, sweeps of 1.8 s on two
+    workers, 0.05 s of it was 3 %)."""
     loop = fmu_sweep.load(ssp=SSP_DIR / "QuadrotorClosedLoop.ssp")
     yield ("QuadrotorClosedLoop (Jacobi, 2 FMUs)", loop,
            fmu_sweep.generate(loop, "lhs", [fmu_sweep.parse_vary(loop, v) for v in (
-               "quadrotor.m=+-20%", "quadrotor.beta=-1:1", "quadrotor.gamma=-1:1")], 240, seed=1),
+               "quadrotor.m=+-20%", "quadrotor.beta=-1:1", "quadrotor.gamma=-1:1")], 600, seed=1),
            Plan(5.0, 0.005, [parse_metric("max_abs(quadrotor.z)"), parse_metric("final(quadrotor.x)")]))
     pendulum = fmu_sweep.load(fmu=FMU_DIR / "DoubleInvertedPendulum.fmu")
     yield ("DoubleInvertedPendulum (one FMU)", pendulum,
            fmu_sweep.generate(pendulum, "lhs", [fmu_sweep.parse_vary(pendulum, v) for v in (
-               "q2=-0.5:0.5", "m1=+-20%")], 800, seed=1),
+               "q2=-0.5:0.5", "m1=+-20%")], 2000, seed=1),
            Plan(10.0, 0.01, [parse_metric("max_abs(q2)")]))
 
 
