@@ -2,9 +2,10 @@
 
 A LocalCluster of two worker processes against the same samples run serially in this
 process (bitwise), a worker killed in the middle of a sweep, a sample that kills every
-worker it runs on, samples refused before any run (row and rule), a plant that discards a
-step, ``--resume``, and the closed loop's master against the ``jacobi`` master that the
-system tests hold to libcosim and Ecos. Stop times are short: the point is the machinery.
+worker it runs on (in its run, or already in its check), a cluster left without workers,
+samples refused before any run (row and rule), a plant that discards a step, ``--resume``,
+and the closed loop's master against the ``jacobi`` master that the system tests hold to
+libcosim and Ecos. Stop times are short: the point is the machinery.
 """
 
 from __future__ import annotations
