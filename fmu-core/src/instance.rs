@@ -1039,9 +1039,10 @@ impl<M: Model> Instance<M> {
         // value is not kept, so that fmi2GetReal never returns one.
         let v = &mut self.values;
         M::slice_outputs(&v.parameters, &v.inputs, &v.states, &mut v.outputs);
-        // The states and outputs are finite (tested below: a point where one is not is not
-        // kept) and so are the knowns ([`Computed::Finite`]), but for inputs that follow
-        // polynomials.
+        // The states and outputs are finite (the outputs tested below, and the states where a
+        // held step's polynomial answered them; at the integrator's point they are finite by
+        // its invariant: a point where one is not is not kept) and so are the knowns
+        // ([`Computed::Finite`]), but for inputs that follow polynomials.
         let finite = constant_inputs || all_finite(&v.inputs);
         self.computed = match self.integrator.derivative_at(reached) {
             Some(derivative) => {

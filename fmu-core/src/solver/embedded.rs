@@ -611,8 +611,9 @@ fn choose(pairs: &[usize], proposals: &[f64; PAIR_COUNT], remaining: f64, landin
 /// The cube root of `x` (finite, above `GROWTH_BOUND[3]`) to about 2e-14 relative, for a
 /// step size (which needs a few digits): a first guess from the bits (a third of the
 /// exponent), refined by two Halley iterations (cubic convergence: 3e-2, 2e-5, 2e-14). A
-/// third of libm's correctly rounded `cbrt`'s instructions, which a closed loop takes on
-/// nearly every step. Above 1e300, where `x + 2 y^3` would overflow, `cbrt` itself.
+/// third of libm's correctly rounded `cbrt`'s instructions, which the pendulum's closed loop
+/// takes on nearly every step (the 3rd-order pairs; the manipulator's and quadrotor's after
+/// about 2 s take none). Above 1e300, where `x + 2 y^3` would overflow, `cbrt` itself.
 #[inline(always)]
 fn cube_root(x: f64) -> f64 {
     if x > 1e300 {
