@@ -675,8 +675,7 @@ impl<M: Model> Instance<M> {
 
     /// The value of the model variable `vr` into `out` when it is in the lookup table and in
     /// one of `columns` ([`Instance::readable_columns`]: then it is finite), the fast paths'
-    /// one read (`false` for anything else), with no floating-point arithmetic: its bits are
-    /// copied.
+    /// one read (`false` for anything else), with no floating-point arithmetic.
     #[inline(always)]
     fn read_real(&self, vr: u32, out: &mut f64, columns: u8) -> bool {
         let Some((column, i)) = Compiled::<M>::LOOKUP.entry(vr) else {
@@ -689,8 +688,7 @@ impl<M: Model> Instance<M> {
         let Some(value) = self.values.column_values(column).get(i) else {
             return false;
         };
-        // SAFETY: an f64 and a u64 have one size and alignment, and every u64 is an f64.
-        unsafe { *(out as *mut f64).cast::<u64>() = *(value as *const f64).cast::<u64>() };
+        *out = *value;
         true
     }
 
