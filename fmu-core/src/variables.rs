@@ -583,34 +583,23 @@ const fn put(direct: &mut [Entry; DIRECT], vr: u32, column: Column, index: usize
 
 /// The value reference of the scalar `name` of `decl` (an array's first element), if any.
 const fn value_reference_of(decl: &ModelDeclaration, name: &str) -> Option<u32> {
-    let mut i = 0;
-    while i < decl.parameters.len() {
-        if same_name(decl.parameters[i].name, name) {
-            return Some(decl.parameters[i].value_reference);
-        }
-        i += 1;
+    // A const fn has no iterators: one loop per list, each list's variables a `name` and a
+    // `value_reference`.
+    macro_rules! find_in {
+        ($list:expr) => {
+            let mut i = 0;
+            while i < $list.len() {
+                if same_name($list[i].name, name) {
+                    return Some($list[i].value_reference);
+                }
+                i += 1;
+            }
+        };
     }
-    i = 0;
-    while i < decl.inputs.len() {
-        if same_name(decl.inputs[i].name, name) {
-            return Some(decl.inputs[i].value_reference);
-        }
-        i += 1;
-    }
-    i = 0;
-    while i < decl.states.len() {
-        if same_name(decl.states[i].name, name) {
-            return Some(decl.states[i].value_reference);
-        }
-        i += 1;
-    }
-    i = 0;
-    while i < decl.outputs.len() {
-        if same_name(decl.outputs[i].name, name) {
-            return Some(decl.outputs[i].value_reference);
-        }
-        i += 1;
-    }
+    find_in!(decl.parameters);
+    find_in!(decl.inputs);
+    find_in!(decl.states);
+    find_in!(decl.outputs);
     None
 }
 
